@@ -1,0 +1,20 @@
+# fdem benchmarks: Google Benchmark (Debian 12's libbenchmark-dev 1.7).
+find_package(benchmark REQUIRED)
+
+# fdem_add_benchmark(<name> <source>...): a benchmark executable linking fdem::fdem and
+# benchmark::benchmark (not benchmark_main: each benchmark has its own main or BENCHMARK_MAIN()).
+# Always compiled with release flags (-O3, NDEBUG), whatever CMAKE_BUILD_TYPE is.
+function(fdem_add_benchmark name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE fdem::fdem benchmark::benchmark)
+  if(CMAKE_CXX_COMPILER_ID MATCHES "^(GNU|Clang|AppleClang)$")
+    target_compile_options(${name} PRIVATE -O3)
+  endif()
+  target_compile_definitions(${name} PRIVATE NDEBUG)
+  fdem_target_warnings(${name})
+  fdem_target_native(${name})
+endfunction()
+
+# ---- benchmark executables: add one line per benchmark file -------------------------------------
+fdem_add_benchmark(bench_version bench_version.cpp)
+# ---- end of benchmark executables --------------------------------------------------------------

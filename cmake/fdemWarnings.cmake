@@ -1,0 +1,20 @@
+# fdem_target_warnings(<target>): warning flags for fdem's own tests, benchmarks and examples.
+# Never applied to the exported fdem::fdem target. With FDEM_WARNINGS_AS_ERRORS=ON (CI) warnings
+# become errors. Third-party headers reached through imported targets (Eigen3::Eigen,
+# Catch2::Catch2, benchmark::benchmark) are included with -isystem, so their warnings stay quiet.
+function(fdem_target_warnings target)
+  if(CMAKE_CXX_COMPILER_ID MATCHES "^(GNU|Clang|AppleClang)$")
+    target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic)
+    if(FDEM_WARNINGS_AS_ERRORS)
+      target_compile_options(${target} PRIVATE -Werror)
+    endif()
+  endif()
+endfunction()
+
+# fdem_target_native(<target>): -march=native when FDEM_NATIVE=ON. For fdem's own tests,
+# benchmarks and examples only, never for the exported target.
+function(fdem_target_native target)
+  if(FDEM_NATIVE AND CMAKE_CXX_COMPILER_ID MATCHES "^(GNU|Clang|AppleClang)$")
+    target_compile_options(${target} PRIVATE -march=native)
+  endif()
+endfunction()

@@ -1,0 +1,189 @@
+// relax(): drive a stepper until the model is in equilibrium, has failed, or the step budget is
+// spent (MODEL.md sect. 5), and say which, with the moving blocks and the slipping lump points.
+#pragma once
+
+#include "fdem/detail/require.hpp"
+#include "fdem/integrate/dynamic_relaxation.hpp"
+#include "fdem/integrate/observers.hpp"
+#include "fdem/model/model.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <string>
+#include <vector>
+
+namespace fdem {
+
+enum class verdict { stable, failed, undecided };
+
+inline const char* to_string(verdict v) {
+  switch (v) {
+  case verdict::stable:
+    return "stable";
+  case verdict::failed:
+    return "failed";
+  default:
+    return "undecided";
+  }
+}
+
+/// Convergence and failure criteria of a relaxation.
+struct relax_options {
+  double tolerance = 1e-5; ///< stable when the unbalanced-force ratio stays below this
+  long max_steps = 200000; ///< step budget of this relaxation
+  int check_interval = 20; ///< steps between convergence checks (and observer calls)
+  int confirmations = 2;   ///< consecutive checks below tolerance needed for `stable`
+  /// Failure distance [m]: a block that moves more than this since the stage began means
+  /// failure. 0 = 10 % of the smallest block dimension (MODEL.md).
+  double failure_distance = 0.0;
+  double time_step = 0.0;        ///< [s]; 0 = the stable step times `time_step_factor`
+  double time_step_factor = 0.8; ///< f in dt = f 2 / omega_max
+  /// Failure by energy: kinetic energy rising over this many consecutive windows while the
+  /// ratio stays above 1000 tolerance. 0 disables it.
+  int energy_windows = 4;
+  long energy_window_steps = 2000; ///< steps per energy window
+  double reference_force = 0.0;    ///< [N]; 0 = the mean weight of the free blocks
+  double moving_fraction = 0.1;    ///< a block is "moving" past this fraction of failure_distance
+
+  void validate() const {
+    detail::require_positive("relax_options.tolerance", tolerance);
+    detail::require(max_steps > 0, "relax_options.max_steps", max_steps, "must be > 0");
+    detail::require(check_interval > 0, "relax_options.check_interval", check_interval,
+                    "must be > 0");
+    detail::require(confirmations > 0, "relax_options.confirmations", confirmations, "must be > 0");
+    detail::require_non_negative("relax_options.failure_distance [m]", failure_distance);
+    detail::require_non_negative("relax_options.time_step [s]", time_step);
+    detail::require(std::isfinite(time_step_factor) && time_step_factor > 0 &&
+                        time_step_factor <= 1,
+                    "relax_options.time_step_factor", time_step_factor, "must be in (0, 1]");
+    detail::require_non_negative("relax_options.reference_force [N]", reference_force);
+  }
+};
+
+/// What a relaxation found.
+struct relax_result {
+  fdem::verdict verdict = verdict::undecided;
+  std::string reason; ///< why the verdict (criterion met, or budget spent)
+  long steps = 0;
+  double dt = 0.0;
+  double ratio = 0.0; ///< last unbalanced-force ratio
+  double kinetic_energy = 0.0;
+  double max_displacement = 0.0; ///< since the stage began [m]
+  double wall_seconds = 0.0;
+  bool diverged = false; ///< a non-finite value appeared (never silently continued)
+  std::vector<int> moving_blocks;
+  std::vector<point_ref> slipping_points;
+};
+
+/// The time step relax() will use: the requested one if it is within the stable limit
+/// (refused with the limit named otherwise), else f times the limit.
+template <class Model> double choose_time_step(const Model& m, const relax_options& opt) {
+  const double limit = m.stable_time_step(1.0);
+  if (opt.time_step > 0) {
+    if (opt.time_step > limit) {
+      detail::require(false, "relax_options.time_step [s]", opt.time_step,
+                      ("exceeds the stable limit 2/omega_max = " + std::to_string(limit) +
+                       " s; use a smaller step or density scaling")
+                          .c_str());
+    }
+    return opt.time_step;
+  }
+  if (!std::isfinite(limit)) return 1e-3; // no springs at all: free flight, any step is exact
+  return opt.time_step_factor * limit;
+}
+
+/// Relaxes `m` with `stepper` until stable, failed or the budget is spent; `obs(model,
+/// observation)` is called at each check. Displacements count from the last begin_stage().
+template <class Stepper, class Model, class Observer = null_observer>
+relax_result relax(Stepper& stepper, Model& m, const relax_options& opt = {},
+                   Observer&& obs = Observer{}) {
+  opt.validate();
+  const auto t0 = std::chrono::steady_clock::now();
+  relax_result res;
+  res.dt = choose_time_step(m, opt);
+  double fail_dist = opt.failure_distance;
+  if (fail_dist == 0.0) {
+    fail_dist = std::numeric_limits<double>::infinity();
+    for (int b : m.free_blocks())
+      fail_dist = std::min(fail_dist, 0.1 * m.min_dimension(b));
+  }
+  if (m.num_free_blocks() == 0) {
+    res.verdict = verdict::stable;
+    res.reason = "no free block";
+    return res;
+  }
+  const double ref = opt.reference_force > 0 ? opt.reference_force : m.mean_free_weight();
+  detail::require(ref > 0, "unbalanced-force reference [N]", ref,
+                  "is zero (no gravity on the free blocks): set relax_options.reference_force");
+  // Moments count as forces at the block's radius of gyration.
+  std::vector<double> inv_gyration2;
+  for (int b : m.free_blocks()) {
+    const double L = std::max(0.5 * m.min_dimension(b), 1e-12);
+    inv_gyration2.push_back(1.0 / (L * L));
+  }
+  stepper.reset();
+  int below = 0, rises = 0;
+  double window_ke = -1.0;
+  long next_window = opt.energy_window_steps;
+  long steps = 0;
+  while (steps < opt.max_steps) {
+    const long n = std::min<long>(opt.check_interval, opt.max_steps - steps);
+    stepper.do_steps(m, res.dt, n, no_hook{}, true);
+    steps += n;
+    const auto& dg = stepper.diagnostics();
+    double worst = 0.0, ke = 0.0, dmax = 0.0;
+    const auto& fb = m.free_blocks();
+    for (std::size_t q = 0; q < fb.size(); ++q) {
+      const std::size_t b = static_cast<std::size_t>(fb[q]);
+      worst = std::max({worst, dg[3 * b], dg[3 * b + 1] * inv_gyration2[q]});
+      ke += dg[3 * b + 2];
+      dmax = std::max(dmax, m.stage_displacement(fb[q]).squaredNorm());
+    }
+    res.ratio = std::sqrt(worst) / ref;
+    res.kinetic_energy = ke;
+    res.max_displacement = std::sqrt(dmax);
+    res.steps = steps;
+    if (!std::isfinite(res.ratio) || !std::isfinite(ke) || !std::isfinite(res.max_displacement)) {
+      res.verdict = verdict::failed;
+      res.diverged = true;
+      res.reason = "diverged: a non-finite force or displacement appeared";
+      break;
+    }
+    if constexpr (!is_null_observer<std::decay_t<Observer>>::value)
+      obs(static_cast<const Model&>(m),
+          observation{steps, m.time(), res.ratio, ke, res.max_displacement});
+    if (res.max_displacement > fail_dist) {
+      res.verdict = verdict::failed;
+      res.reason =
+          "a block moved more than the failure distance " + std::to_string(fail_dist) + " m";
+      break;
+    }
+    below = res.ratio < opt.tolerance ? below + 1 : 0;
+    if (below >= opt.confirmations) {
+      res.verdict = verdict::stable;
+      res.reason = "unbalanced-force ratio below tolerance";
+      break;
+    }
+    if (opt.energy_windows > 0 && steps >= next_window) {
+      next_window += opt.energy_window_steps;
+      rises = (window_ke >= 0 && ke > window_ke && res.ratio > 1e3 * opt.tolerance) ? rises + 1 : 0;
+      window_ke = ke;
+      if (rises >= opt.energy_windows) {
+        res.verdict = verdict::failed;
+        res.reason = "kinetic energy kept rising while out of balance";
+        break;
+      }
+    }
+  }
+  if (res.verdict == verdict::undecided) res.reason = "step budget spent";
+  for (int b : m.free_blocks())
+    if (m.stage_displacement(b).norm() > opt.moving_fraction * fail_dist)
+      res.moving_blocks.push_back(b);
+  res.slipping_points = m.slipping_points();
+  res.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return res;
+}
+
+} // namespace fdem

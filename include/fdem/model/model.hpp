@@ -1,0 +1,657 @@
+// The block model: rigid blocks with their mass properties, contacts with lump points, boundary
+// conditions and the dynamic state. Hot data are laid out for the contact loop: block state
+// packed per block (AoS), contact data one array per field (SoA), contact-major within a field.
+#pragma once
+
+#include "fdem/blocks/block_shape.hpp"
+#include "fdem/blocks/space.hpp"
+#include "fdem/contact/detect.hpp"
+#include "fdem/contact/lump_rule.hpp"
+#include "fdem/contact/patch.hpp"
+#include "fdem/detail/require.hpp"
+#include "fdem/law/point_state.hpp"
+#include "fdem/rockmass/generate.hpp"
+#include "fdem/rockmass/material.hpp"
+
+#include <Eigen/Dense>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace fdem {
+
+/// A lump point, named by its contact and its index on the patch.
+struct point_ref {
+  int contact;
+  int point;
+};
+
+/// Everything that changes during a run; `model::save` / `model::restore` copy it whole so that
+/// a stage can be rerun from its start.
+template <class Space, class T> struct model_state;
+
+template <class Space, class T = double> class model {
+public:
+  static constexpr int D = Space::dim, R = Space::rot, P = Space::points, NS = Space::shear,
+                       NI = Space::inertia;
+  using space = Space;
+  using scalar = T;
+  using vec = Eigen::Matrix<double, D, 1>;
+  using shape_type = block_shape<Space>;
+
+  /// Per-block kinematic state read by the contact loop; `c` is the (constant) centroid.
+  struct kinematics {
+    T u[D], th[R], v[D], w[R], c[D];
+  };
+  /// Per-block constants read by the integrator (dynamic masses may be density-scaled).
+  struct constants {
+    T inv_mass[D];     ///< inverse dynamic mass per translational DOF, 0 if fixed
+    T inv_inertia[NI]; ///< inverse dynamic inertia over the free rotations
+    T weight[D];       ///< gravity force on the real mass
+    T mass;            ///< dynamic mass
+    T inertia[NI];     ///< dynamic inertia tensor
+  };
+
+  /// Builds the model: mass properties from the shapes, contacts detected once on this geometry
+  /// with lump points placed by `rule`; `materials[tag]` is the material of joint set `tag`
+  /// (contacts between faces with no tag use the last material).
+  template <class Rule = corner_rule>
+  model(std::vector<shape_type> shapes, std::vector<joint_material> materials, double density,
+        const Rule& rule = Rule{}, const detection_options& detection = {})
+      : shapes_(std::move(shapes)) {
+    detail::require_positive("density [kg/m^3]", density);
+    detail::require(!shapes_.empty(), "number of blocks", shapes_.size(),
+                    "the model has no blocks (an empty domain?)");
+    detail::require(!materials.empty(), "number of materials", materials.size(),
+                    "give at least one joint material");
+    for (std::size_t k = 0; k < materials.size(); ++k) {
+      try {
+        materials[k].validate();
+      } catch (const invalid_parameter& e) {
+        throw invalid_parameter(std::string(e.what()) + " (material " + std::to_string(k) + ")");
+      }
+      materials_.push_back({static_cast<T>(materials[k].normal_stiffness),
+                            static_cast<T>(materials[k].shear_stiffness),
+                            static_cast<T>(std::tan(materials[k].friction_angle)),
+                            static_cast<T>(materials[k].cohesion),
+                            static_cast<T>(materials[k].tensile_strength)});
+    }
+    material_defs_ = std::move(materials);
+    init_blocks(density);
+    init_contacts(detect_contacts(shapes_, detection), rule);
+    set_gravity(Eigen::Vector3d(0, 0, -9.81));
+    rebuild_lists();
+  }
+
+  /// Builds the model from generated blocks, each joint set's material at its index.
+  template <class Rule = corner_rule>
+  model(const rock_mass<Space>& rm, double density, const Rule& rule = Rule{},
+        const detection_options& detection = {})
+      : model(rm.blocks, materials_of(rm), density, rule, detection) {}
+
+  // --- sizes and geometry
+  int num_blocks() const { return static_cast<int>(shapes_.size()); }
+  int num_contacts() const { return static_cast<int>(ci_.size()); }
+  int num_active_contacts() const { return static_cast<int>(active_contacts_.size()); }
+  int num_free_blocks() const { return static_cast<int>(free_blocks_.size()); }
+  const shape_type& shape(int b) const { return shapes_[idx(b)]; }
+  vec centroid(int b) const { return vec_of(kin_[idx(b)].c); }
+  double measure(int b) const { return measure_[idx(b)]; } ///< area (per metre) or volume
+  double real_mass(int b) const { return real_mass_[idx(b)]; }
+  /// Smallest dimension of a block (its bounding box's smallest side).
+  double min_dimension(int b) const { return min_dim_[idx(b)]; }
+  const std::vector<joint_material>& materials() const { return material_defs_; }
+
+  // --- contacts (read-only views for reports)
+  int contact_block_i(int c) const { return ci_[idx(c)]; }
+  int contact_block_j(int c) const { return cj_[idx(c)]; }
+  int contact_material(int c) const { return cmat_[idx(c)]; }
+  vec contact_normal(int c) const { return vec_at(normal_, c); }
+  vec contact_centroid(int c) const { return vec_at(p0_, c); }
+  /// World position of lump point k of contact c (initial geometry).
+  vec point_position(int c, int k) const {
+    vec p = contact_centroid(c);
+    const vec n = contact_normal(c);
+    const std::size_t q = idx(c) * P + idx(k);
+    if constexpr (D == 2) {
+      p += static_cast<double>(off_a_[q]) * vec(n.y(), -n.x());
+    } else {
+      const Eigen::Vector3d t1 = vec_at(tangent_, c);
+      p += static_cast<double>(off_a_[q]) * t1 + static_cast<double>(off_b_[q]) * n.cross(t1);
+    }
+    return p;
+  }
+  double point_area(int c, int k) const { return static_cast<double>(area_[idx(c) * P + idx(k)]); }
+  std::uint8_t point_flags(int c, int k) const { return flags_[idx(c) * P + idx(k)]; }
+  bool contact_active(int c) const {
+    return active_[idx(ci_[idx(c)])] && active_[idx(cj_[idx(c)])];
+  }
+
+  // --- boundary conditions
+  /// Gravity vector (m/s^2) in (x, y, z); plane strain uses (y, z) and needs g_x = 0.
+  void set_gravity(const Eigen::Vector3d& g) {
+    for (int d = 0; d < 3; ++d)
+      detail::require_finite("gravity component", g(d));
+    if constexpr (D == 2)
+      detail::require(std::abs(g.x()) <= 1e-12 * g.norm(), "gravity x component [m/s^2]", g.x(),
+                      "plane strain needs gravity in the y-z plane");
+    gravity_ = g;
+    update_constants();
+  }
+  Eigen::Vector3d gravity() const { return gravity_; }
+  /// Fixes every DOF of block b.
+  void fix(int b) { constrain(b, dof_all); }
+  /// Fixes the DOFs in `mask` (bits of fdem::dof) of block b, in addition to those fixed.
+  void constrain(int b, unsigned mask) {
+    check_block(b);
+    fixed_[idx(b)] |= mask;
+    update_constants();
+    rebuild_lists();
+  }
+  /// Frees every DOF of block b.
+  void release(int b) {
+    check_block(b);
+    fixed_[idx(b)] = 0;
+    update_constants();
+    rebuild_lists();
+  }
+  unsigned fixed_dofs(int b) const { return fixed_[idx(b)]; }
+  bool is_fixed(int b) const { return (fixed_[idx(b)] & all_dofs()) == all_dofs(); }
+  bool is_active(int b) const { return active_[idx(b)] != 0; }
+
+  /// Removes blocks (excavation): they and their contacts drop out of every loop; the model is
+  /// not rebuilt and the removal can be undone by restore().
+  template <class Range> void remove(const Range& blocks) {
+    for (int b : blocks) {
+      check_block(b);
+      active_[idx(b)] = 0;
+    }
+    rebuild_lists();
+  }
+  void remove(int b) { remove(std::vector<int>{b}); }
+
+  // --- state
+  vec displacement(int b) const { return vec_of(kin_[idx(b)].u); }
+  Eigen::Matrix<double, R, 1> rotation(int b) const {
+    Eigen::Matrix<double, R, 1> r;
+    for (int k = 0; k < R; ++k)
+      r(k) = static_cast<double>(kin_[idx(b)].th[k]);
+    return r;
+  }
+  vec velocity(int b) const { return vec_of(kin_[idx(b)].v); }
+  Eigen::Matrix<double, R, 1> angular_velocity(int b) const {
+    Eigen::Matrix<double, R, 1> r;
+    for (int k = 0; k < R; ++k)
+      r(k) = static_cast<double>(kin_[idx(b)].w[k]);
+    return r;
+  }
+  /// Sets a block's velocity (initial conditions for dynamics tests).
+  void set_velocity(int b, const vec& v) {
+    check_block(b);
+    for (int d = 0; d < D; ++d)
+      kin_[idx(b)].v[d] = static_cast<T>(v(d));
+  }
+  void set_angular_velocity(int b, const Eigen::Matrix<double, R, 1>& w) {
+    check_block(b);
+    for (int k = 0; k < R; ++k)
+      kin_[idx(b)].w[k] = static_cast<T>(w(k));
+  }
+  /// Displacement of block b since the current stage began.
+  vec stage_displacement(int b) const {
+    vec d;
+    for (int k = 0; k < D; ++k)
+      d(k) = static_cast<double>(kin_[idx(b)].u[k]) -
+             static_cast<double>(origin_[idx(b) * D + idx(k)]);
+    return d;
+  }
+  /// Starts a stage: displacements are measured from here.
+  void begin_stage() {
+    for (std::size_t b = 0; b < kin_.size(); ++b)
+      for (int k = 0; k < D; ++k)
+        origin_[b * D + idx(k)] = kin_[b].u[k];
+  }
+  double time() const { return time_; }
+  long steps() const { return steps_; }
+
+  model_state<Space, T> save() const;
+  void restore(const model_state<Space, T>& s);
+
+  /// Lump points at the Coulomb limit in active contacts.
+  std::vector<point_ref> slipping_points() const {
+    std::vector<point_ref> out;
+    for (int c : active_contacts_)
+      for (int k = 0; k < P; ++k)
+        if (flags_[idx(c) * P + idx(k)] & point_slipping) out.push_back({c, k});
+    return out;
+  }
+  /// Lump points whose bond is broken, in active contacts.
+  std::vector<point_ref> broken_points() const {
+    std::vector<point_ref> out;
+    for (int c : active_contacts_)
+      for (int k = 0; k < P; ++k)
+        if (flags_[idx(c) * P + idx(k)] & point_broken) out.push_back({c, k});
+    return out;
+  }
+
+  // --- time step
+  /// Upper bound of omega^2 for block b from its springs (Gershgorin-type bound over the
+  /// mass-normalised stiffness, MODEL.md sect. 5): 2 sum k (1/m + (r x e)^T I^-1 (r x e)).
+  double omega_squared_bound(int b) const { return omega2_[idx(b)]; }
+  /// The stable step f * 2 / omega_max over the free blocks (infinite with no springs).
+  double stable_time_step(double factor = 0.8) const {
+    detail::require(std::isfinite(factor) && factor > 0 && factor <= 1, "time step factor", factor,
+                    "must be in (0, 1]");
+    double w2 = 0.0;
+    for (int b : free_blocks_)
+      w2 = std::max(w2, omega2_[idx(b)] / mass_scale_[idx(b)]);
+    return w2 > 0 ? factor * 2.0 / std::sqrt(w2) : HUGE_VAL;
+  }
+  /// Density scaling: raises the dynamic mass and inertia of each block whose own limit is
+  /// below `dt` so that `dt` is stable with `factor`; gravity stays on the real mass, so the
+  /// equilibrium is unchanged. Returns the largest scale applied.
+  double scale_density_for(double dt, double factor = 0.8) {
+    detail::require_positive("density scaling time step [s]", dt);
+    double worst = 1.0;
+    for (std::size_t b = 0; b < shapes_.size(); ++b) {
+      const double need = omega2_[b] * dt * dt / (4.0 * factor * factor);
+      mass_scale_[b] = std::max(1.0, need);
+      worst = std::max(worst, mass_scale_[b]);
+    }
+    update_constants();
+    return worst;
+  }
+  void clear_density_scaling() {
+    std::fill(mass_scale_.begin(), mass_scale_.end(), 1.0);
+    update_constants();
+  }
+
+  // --- energy
+  struct energy_terms {
+    double kinetic = 0, strain = 0, gravity = 0;
+    double total() const { return kinetic + strain + gravity; }
+  };
+  /// Kinetic energy (dynamic masses), elastic energy stored in the springs and the potential of
+  /// gravity relative to the initial configuration, over active blocks and contacts.
+  energy_terms energy() const {
+    energy_terms e;
+    for (int b : free_blocks_)
+      e.kinetic += kinetic_energy(b);
+    for (std::size_t b = 0; b < kin_.size(); ++b)
+      if (active_[b])
+        for (int d = 0; d < D; ++d)
+          e.gravity -= static_cast<double>(cst_[b].weight[d]) * static_cast<double>(kin_[b].u[d]);
+    for (int c : active_contacts_) {
+      const auto& m = materials_[idx(cmat_[idx(c)])];
+      for (int k = 0; k < P; ++k) {
+        const std::size_t q = idx(c) * P + idx(k);
+        const double s = static_cast<double>(area_[q]);
+        if (s <= 0) continue;
+        const double dun = normal_opening(c, k);
+        const bool carries = !(flags_[q] & point_broken) || dun <= 0;
+        if (carries) e.strain += 0.5 * static_cast<double>(m.kn) * s * dun * dun;
+        for (int t = 0; t < NS; ++t) {
+          const double f = static_cast<double>(fs_[q * NS + idx(t)]);
+          e.strain += 0.5 * f * f / (static_cast<double>(m.ks) * s);
+        }
+      }
+    }
+    return e;
+  }
+  double kinetic_energy(int b) const {
+    const auto& k = kin_[idx(b)];
+    const auto& c = cst_[idx(b)];
+    double e = 0;
+    for (int d = 0; d < D; ++d)
+      e += 0.5 * static_cast<double>(c.mass) * sq(k.v[d]);
+    if constexpr (D == 2) {
+      e += 0.5 * static_cast<double>(c.inertia[0]) * sq(k.w[0]);
+    } else {
+      const Eigen::Matrix3d I = tensor(c.inertia);
+      const Eigen::Vector3d w(k.w[0], k.w[1], k.w[2]);
+      e += 0.5 * w.dot(I * w);
+    }
+    return e;
+  }
+  /// Normal opening at lump point k of contact c from the current state (positive = open).
+  double normal_opening(int c, int k) const {
+    const vec p = point_position(c, k);
+    return (point_displacement(cj_[idx(c)], p) - point_displacement(ci_[idx(c)], p))
+        .dot(contact_normal(c));
+  }
+  /// Displacement of the material point at `p` (initial position) of block b.
+  vec point_displacement(int b, const vec& p) const {
+    const auto& k = kin_[idx(b)];
+    const vec r = p - vec_of(k.c);
+    vec u = vec_of(k.u);
+    if constexpr (D == 2) {
+      u += static_cast<double>(k.th[0]) * vec(-r.y(), r.x());
+    } else {
+      u += Eigen::Vector3d(k.th[0], k.th[1], k.th[2]).cross(r);
+    }
+    return u;
+  }
+
+  // --- hot arrays, for the stepper and benchmarks (not for scene code)
+  struct hot {
+    kinematics* kin;
+    const constants* cst;
+    const std::int32_t *ci, *cj, *cmat;
+    const T *normal, *tangent, *p0, *off_a, *off_b, *area;
+    T* fs;
+    std::uint8_t* flags;
+    T *out_f, *out_m;
+    const material_coeffs<T>* materials;
+    const std::int32_t *active_contacts, *free_blocks, *list_offset, *list_entry;
+    int n_active_contacts, n_free_blocks;
+  };
+  hot hot_view() {
+    return hot{kin_.data(),
+               cst_.data(),
+               ci_.data(),
+               cj_.data(),
+               cmat_.data(),
+               normal_.data(),
+               tangent_.data(),
+               p0_.data(),
+               off_a_.data(),
+               off_b_.data(),
+               area_.data(),
+               fs_.data(),
+               flags_.data(),
+               out_f_.data(),
+               out_m_.data(),
+               materials_.data(),
+               active_contacts_.data(),
+               free_blocks_.data(),
+               list_offset_.data(),
+               list_entry_.data(),
+               num_active_contacts(),
+               num_free_blocks()};
+  }
+  /// Mean weight of the free blocks (the unbalanced-force ratio's reference).
+  double mean_free_weight() const { return mean_weight_; }
+  /// Advances the clock (the stepper calls this).
+  void advance(long steps, double dt) {
+    steps_ += steps;
+    time_ += static_cast<double>(steps) * dt;
+  }
+  const std::vector<int>& free_blocks() const { return free_blocks_; }
+  const std::vector<int>& active_contacts() const { return active_contacts_; }
+
+private:
+  template <class, class> friend struct model_state;
+  static std::size_t idx(int i) { return static_cast<std::size_t>(i); }
+  static double sq(T x) { return static_cast<double>(x) * static_cast<double>(x); }
+  static vec vec_of(const T* p) {
+    vec v;
+    for (int d = 0; d < D; ++d)
+      v(d) = static_cast<double>(p[d]);
+    return v;
+  }
+  static vec vec_at(const std::vector<T>& a, int c) { return vec_of(a.data() + idx(c) * D); }
+  static Eigen::Matrix3d tensor(const T* s) {
+    Eigen::Matrix3d m;
+    m << s[0], s[3], s[4], s[3], s[1], s[5], s[4], s[5], s[2];
+    return m;
+  }
+  static unsigned all_dofs() { return D == 2 ? (dof_uy | dof_uz | dof_rx) : dof_all; }
+  void check_block(int b) const {
+    detail::require(b >= 0 && b < num_blocks(), "block index", b, "is out of range");
+  }
+  static std::vector<joint_material> materials_of(const rock_mass<Space>& rm) {
+    std::vector<joint_material> m;
+    for (const auto& s : rm.sets)
+      m.push_back(s.material);
+    return m;
+  }
+
+  void init_blocks(double density) {
+    const std::size_t n = shapes_.size();
+    kin_.assign(n, kinematics{});
+    cst_.assign(n, constants{});
+    origin_.assign(n * D, T(0));
+    fixed_.assign(n, 0u);
+    active_.assign(n, 1);
+    mass_scale_.assign(n, 1.0);
+    real_mass_.resize(n);
+    real_inertia_.resize(n * NI);
+    measure_.resize(n);
+    min_dim_.resize(n);
+    for (std::size_t b = 0; b < n; ++b) {
+      const auto p = properties(shapes_[b]);
+      detail::require(p.measure > 0, "block measure (area or volume)", p.measure,
+                      "a block is degenerate");
+      measure_[b] = p.measure;
+      real_mass_[b] = density * p.measure;
+      for (int k = 0; k < NI; ++k)
+        real_inertia_[b * NI + idx(k)] = density * p.inertia[k];
+      for (int d = 0; d < D; ++d)
+        kin_[b].c[d] = static_cast<T>(p.centroid(d));
+      const auto bb = shape_bounds(shapes_[b]);
+      min_dim_[b] = (bb.hi - bb.lo).minCoeff();
+    }
+  }
+
+  template <class Rule>
+  void init_contacts(const std::vector<contact_patch<Space>>& patches, const Rule& rule) {
+    const std::size_t m = patches.size();
+    ci_.resize(m);
+    cj_.resize(m);
+    cmat_.resize(m);
+    normal_.resize(m * D);
+    tangent_.resize(D == 3 ? m * 3 : 0);
+    p0_.resize(m * D);
+    off_a_.resize(m * P);
+    off_b_.resize(D == 3 ? m * P : 0);
+    area_.resize(m * P);
+    fs_.assign(m * P * NS, T(0));
+    flags_.assign(m * P, 0);
+    out_f_.assign(m * D, T(0));
+    out_m_.assign(m * R, T(0));
+    const int untagged = static_cast<int>(materials_.size()) - 1;
+    for (std::size_t c = 0; c < m; ++c) {
+      const auto& p = patches[c];
+      ci_[c] = p.a;
+      cj_[c] = p.b;
+      cmat_[c] = p.tag >= 0 && p.tag < static_cast<int>(materials_.size()) ? p.tag : untagged;
+      for (int d = 0; d < D; ++d) {
+        normal_[c * D + idx(d)] = static_cast<T>(p.normal(d));
+        p0_[c * D + idx(d)] = static_cast<T>(p.centroid(d));
+        if constexpr (D == 3) tangent_[c * 3 + idx(d)] = static_cast<T>(p.tangent(d));
+      }
+      const lump_points<Space> lp = rule(p);
+      for (int k = 0; k < P; ++k) {
+        off_a_[c * P + idx(k)] = static_cast<T>(lp.a[idx(k)]);
+        if constexpr (D == 3) off_b_[c * P + idx(k)] = static_cast<T>(lp.b[idx(k)]);
+        area_[c * P + idx(k)] = static_cast<T>(lp.area[idx(k)]);
+      }
+    }
+    compute_omega_bounds();
+  }
+
+  void compute_omega_bounds() {
+    // sum over a block's springs of k (r x e)-weighted, in mass-normalised form.
+    std::vector<double> kt(shapes_.size(), 0.0); // sum of k
+    std::vector<Eigen::Matrix<double, R, R>> kr(shapes_.size(),
+                                                Eigen::Matrix<double, R, R>::Zero());
+    for (int c = 0; c < num_contacts(); ++c) {
+      const auto& mat = materials_[idx(cmat_[idx(c)])];
+      const vec n = contact_normal(c);
+      for (int k = 0; k < P; ++k) {
+        const double s = point_area(c, k);
+        const vec p = point_position(c, k);
+        const double kn = static_cast<double>(mat.kn) * s, ks = static_cast<double>(mat.ks) * s;
+        for (int side = 0; side < 2; ++side) {
+          const int b = side ? cj_[idx(c)] : ci_[idx(c)];
+          const vec r = p - centroid(b);
+          kt[idx(b)] += kn + (D - 1) * ks;
+          if constexpr (D == 2) {
+            // Rotation about x moves the point by th (-r_z, r_y): lever arms r.t and r.n.
+            const vec t(n.y(), -n.x());
+            const double ln = -r.y() * n.x() + r.x() * n.y(); // (e_x x r) . n
+            const double lt = -r.y() * t.x() + r.x() * t.y();
+            kr[idx(b)](0, 0) += kn * ln * ln + ks * lt * lt;
+          } else {
+            const Eigen::Vector3d t1 = vec_at(tangent_, c), t2 = n.cross(t1);
+            const Eigen::Vector3d a = r.cross(n), b1 = r.cross(t1), b2 = r.cross(t2);
+            kr[idx(b)] += kn * a * a.transpose() + ks * (b1 * b1.transpose() + b2 * b2.transpose());
+          }
+        }
+      }
+    }
+    omega2_.assign(shapes_.size(), 0.0);
+    for (std::size_t b = 0; b < shapes_.size(); ++b) {
+      Eigen::Matrix<double, R, R> inv_i;
+      if constexpr (D == 2)
+        inv_i(0, 0) = 1.0 / real_inertia_[b];
+      else
+        inv_i = tensor_d(&real_inertia_[b * NI]).inverse();
+      // trace(I^-1 K_r) bounds sum over springs of (r x e)^T I^-1 (r x e) k.
+      omega2_[b] = 2.0 * (kt[b] / real_mass_[b] + (inv_i * kr[b]).trace());
+    }
+  }
+  static Eigen::Matrix3d tensor_d(const double* s) {
+    Eigen::Matrix3d m;
+    m << s[0], s[3], s[4], s[3], s[1], s[5], s[4], s[5], s[2];
+    return m;
+  }
+
+  void update_constants() {
+    for (std::size_t b = 0; b < shapes_.size(); ++b) {
+      const double scale = mass_scale_[b];
+      const double m = real_mass_[b] * scale;
+      auto& c = cst_[b];
+      c.mass = static_cast<T>(m);
+      const unsigned fx = fixed_[b];
+      static constexpr unsigned tbits3[3] = {dof_ux, dof_uy, dof_uz};
+      for (int d = 0; d < D; ++d) {
+        const unsigned bit = D == 2 ? tbits3[d + 1] : tbits3[d];
+        c.inv_mass[d] = (fx & bit) ? T(0) : static_cast<T>(1.0 / m);
+        const double g = D == 2 ? gravity_(d + 1) : gravity_(d);
+        c.weight[d] = static_cast<T>(real_mass_[b] * g);
+      }
+      for (int k = 0; k < NI; ++k)
+        c.inertia[k] = static_cast<T>(real_inertia_[b * NI + idx(k)] * scale);
+      if constexpr (D == 2) {
+        c.inv_inertia[0] = (fx & dof_rx) ? T(0) : static_cast<T>(1.0 / (real_inertia_[b] * scale));
+      } else {
+        // Inverse over the free rotations only: a constrained axis takes no part.
+        const Eigen::Matrix3d I = tensor_d(&real_inertia_[b * NI]) * scale;
+        const unsigned rbits[3] = {dof_rx, dof_ry, dof_rz};
+        int freeax[3], nf = 0;
+        for (int a = 0; a < 3; ++a)
+          if (!(fx & rbits[a])) freeax[nf++] = a;
+        Eigen::Matrix3d inv = Eigen::Matrix3d::Zero();
+        if (nf > 0) {
+          Eigen::MatrixXd sub(nf, nf);
+          for (int i = 0; i < nf; ++i)
+            for (int j = 0; j < nf; ++j)
+              sub(i, j) = I(freeax[i], freeax[j]);
+          const Eigen::MatrixXd si = sub.inverse();
+          for (int i = 0; i < nf; ++i)
+            for (int j = 0; j < nf; ++j)
+              inv(freeax[i], freeax[j]) = si(i, j);
+        }
+        c.inv_inertia[0] = static_cast<T>(inv(0, 0));
+        c.inv_inertia[1] = static_cast<T>(inv(1, 1));
+        c.inv_inertia[2] = static_cast<T>(inv(2, 2));
+        c.inv_inertia[3] = static_cast<T>(inv(0, 1));
+        c.inv_inertia[4] = static_cast<T>(inv(0, 2));
+        c.inv_inertia[5] = static_cast<T>(inv(1, 2));
+      }
+    }
+    update_mean_weight();
+  }
+  void update_mean_weight() {
+    double s = 0;
+    for (int b : free_blocks_) {
+      double w2 = 0;
+      for (int d = 0; d < D; ++d)
+        w2 += sq(cst_[idx(b)].weight[d]);
+      s += std::sqrt(w2);
+    }
+    mean_weight_ = free_blocks_.empty() ? 0.0 : s / static_cast<double>(free_blocks_.size());
+  }
+
+  /// Active contacts, free blocks and each block's contact list (entry = 2 contact + side,
+  /// side 1 = the block is j), in a fixed order so sums never depend on the thread count.
+  void rebuild_lists() {
+    active_contacts_.clear();
+    for (int c = 0; c < num_contacts(); ++c)
+      if (contact_active(c)) active_contacts_.push_back(c);
+    free_blocks_.clear();
+    for (int b = 0; b < num_blocks(); ++b)
+      if (active_[idx(b)] && !is_fixed(b)) free_blocks_.push_back(b);
+    const std::size_t n = shapes_.size();
+    list_offset_.assign(n + 1, 0);
+    for (int c : active_contacts_) {
+      ++list_offset_[idx(ci_[idx(c)]) + 1];
+      ++list_offset_[idx(cj_[idx(c)]) + 1];
+    }
+    for (std::size_t b = 0; b < n; ++b)
+      list_offset_[b + 1] += list_offset_[b];
+    list_entry_.assign(static_cast<std::size_t>(list_offset_[n]), 0);
+    std::vector<std::int32_t> fill(list_offset_.begin(), list_offset_.end() - 1);
+    for (int c : active_contacts_) {
+      list_entry_[idx(fill[idx(ci_[idx(c)])]++)] = 2 * c;
+      list_entry_[idx(fill[idx(cj_[idx(c)])]++)] = 2 * c + 1;
+    }
+    update_mean_weight();
+  }
+
+  std::vector<shape_type> shapes_;
+  std::vector<joint_material> material_defs_;
+  std::vector<material_coeffs<T>> materials_;
+  // blocks
+  std::vector<kinematics> kin_;
+  std::vector<constants> cst_;
+  std::vector<T> origin_;
+  std::vector<unsigned> fixed_;
+  std::vector<std::uint8_t> active_;
+  std::vector<double> mass_scale_, real_mass_, real_inertia_, measure_, min_dim_, omega2_;
+  Eigen::Vector3d gravity_ = Eigen::Vector3d(0, 0, -9.81);
+  double mean_weight_ = 0.0;
+  // contacts
+  std::vector<std::int32_t> ci_, cj_, cmat_;
+  std::vector<T> normal_, tangent_, p0_, off_a_, off_b_, area_;
+  std::vector<T> fs_;
+  std::vector<std::uint8_t> flags_;
+  std::vector<T> out_f_, out_m_;
+  // lists
+  std::vector<std::int32_t> active_contacts_, free_blocks_, list_offset_, list_entry_;
+  double time_ = 0.0;
+  long steps_ = 0;
+};
+
+template <class Space, class T> struct model_state {
+  std::vector<typename model<Space, T>::kinematics> kin;
+  std::vector<T> origin, fs;
+  std::vector<std::uint8_t> flags, active;
+  std::vector<unsigned> fixed;
+  double time = 0.0;
+  long steps = 0;
+};
+
+template <class Space, class T> model_state<Space, T> model<Space, T>::save() const {
+  return {kin_, origin_, fs_, flags_, active_, fixed_, time_, steps_};
+}
+
+template <class Space, class T> void model<Space, T>::restore(const model_state<Space, T>& s) {
+  detail::require(s.kin.size() == kin_.size() && s.fs.size() == fs_.size(),
+                  "saved state block count", s.kin.size(), "does not belong to this model");
+  kin_ = s.kin;
+  origin_ = s.origin;
+  fs_ = s.fs;
+  flags_ = s.flags;
+  active_ = s.active;
+  fixed_ = s.fixed;
+  time_ = s.time;
+  steps_ = s.steps;
+  update_constants();
+  rebuild_lists();
+}
+
+} // namespace fdem

@@ -1,0 +1,54 @@
+// The only place that knows about OpenMP threads: thread counts and a static partition of a
+// range, so that loops are written once and run serially when OpenMP is absent.
+#pragma once
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+namespace fdem::parallel {
+
+/// Threads a parallel region started now would use (1 without OpenMP).
+inline int max_threads() {
+#ifdef _OPENMP
+  return omp_get_max_threads();
+#else
+  return 1;
+#endif
+}
+
+/// Sets the thread count for later parallel regions (no effect without OpenMP).
+inline void set_threads(int n) {
+#ifdef _OPENMP
+  if (n > 0) omp_set_num_threads(n);
+#else
+  (void)n;
+#endif
+}
+
+inline int thread_id() {
+#ifdef _OPENMP
+  return omp_get_thread_num();
+#else
+  return 0;
+#endif
+}
+
+inline int team_size() {
+#ifdef _OPENMP
+  return omp_get_num_threads();
+#else
+  return 1;
+#endif
+}
+
+/// This thread's share [begin, end) of [0, n) in a static partition over the current team.
+inline void my_range(int n, int& begin, int& end) {
+  const int t = thread_id(), nt = team_size();
+  const long long b = static_cast<long long>(n) * t / nt;
+  const long long e = static_cast<long long>(n) * (t + 1) / nt;
+  begin = static_cast<int>(b);
+  end = static_cast<int>(e);
+}
+
+} // namespace fdem::parallel

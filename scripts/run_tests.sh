@@ -1,0 +1,38 @@
+#!/usr/bin/env bash
+# Builds fdem and runs the whole test suite (ctest), installing missing packages first.
+#   bash scripts/run_tests.sh          # preset "ci" when CI=true (warnings as errors), else "release"
+#   bash scripts/run_tests.sh --asan   # additionally build and test the debug-asan preset
+# Exits non-zero on any failure.
+set -euo pipefail
+cd "$(dirname "${BASH_SOURCE[0]}")/.."
+
+asan=0
+for arg in "$@"; do
+  case "$arg" in
+    --asan) asan=1 ;;
+    *)
+      echo "run_tests.sh: unknown argument '$arg'" >&2
+      exit 2
+      ;;
+  esac
+done
+
+bash scripts/install_deps.sh
+
+if [[ "${CI:-}" == "true" ]]; then
+  presets=(ci)
+else
+  presets=(release)
+fi
+if [[ $asan -eq 1 ]]; then
+  presets+=(debug-asan)
+fi
+
+for preset in "${presets[@]}"; do
+  echo "==== preset ${preset}: configure"
+  cmake --preset "${preset}"
+  echo "==== preset ${preset}: build"
+  cmake --build --preset "${preset}" -j2
+  echo "==== preset ${preset}: test"
+  ctest --preset "${preset}" --output-on-failure -j2
+done

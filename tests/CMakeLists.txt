@@ -1,0 +1,57 @@
+# fdem tests: Catch2 v2 (Debian 12's catch2 2.13), one CTest test per Catch2 test case.
+find_package(Catch2 REQUIRED)
+include(Catch)
+
+# Catch2's main(), compiled once and shared by every test executable.
+add_library(fdem_catch_main STATIC catch_main.cpp)
+target_link_libraries(fdem_catch_main PUBLIC Catch2::Catch2)
+target_compile_features(fdem_catch_main PUBLIC cxx_std_17)
+fdem_target_native(fdem_catch_main)
+
+# fdem_add_test(<name> <source>...): a test executable linking fdem::fdem and the Catch2 main,
+# with fdem's warning flags; each TEST_CASE becomes a CTest test named "<name>.<test case>".
+#
+# Tags: test cases tagged [hard] form the stability suite, [slow] marks the longer ones. Nothing
+# in CMake depends on them; select them by running an executable directly, e.g.
+#   build/release/tests/test_xxx "[hard]"      or      build/release/tests/test_xxx "~[slow]"
+function(fdem_add_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE fdem::fdem fdem_catch_main)
+  fdem_target_warnings(${name})
+  fdem_target_native(${name})
+  # Catch2 v2's catch_discover_tests() has no DISCOVERY_TIMEOUT option (that came with Catch2 v3)
+  # and lists the test cases at build time without any timeout, so none is passed here.
+  catch_discover_tests(${name} TEST_PREFIX "${name}.")
+endfunction()
+
+# ---- test executables: add one line per test file ----------------------------------------------
+fdem_add_test(test_version test_version.cpp)
+fdem_add_test(test_build_config test_build_config.cpp)
+fdem_add_test(test_lem test_lem.cpp)
+# ---- end of test executables -------------------------------------------------------------------
+
+# ---- downstream consumers ----------------------------------------------------------------------
+# Both configure, build and run tests/downstream against this fdem: once through an install of
+# this build tree into a fresh prefix (find_package), once through add_subdirectory.
+set(_fdem_downstream_args
+  -DFDEM_SOURCE=${PROJECT_SOURCE_DIR}
+  -DFDEM_BINARY=${PROJECT_BINARY_DIR}
+  -DFDEM_EXPECTED_VERSION=${PROJECT_VERSION}
+  -DFDEM_USE_OPENMP=${FDEM_USE_OPENMP}
+  -DDOWNSTREAM_SOURCE=${CMAKE_CURRENT_SOURCE_DIR}/downstream
+  -DBUILD_CONFIG=$<CONFIG>
+  -DCMAKE_GENERATOR=${CMAKE_GENERATOR}
+  -DCMAKE_MAKE_PROGRAM=${CMAKE_MAKE_PROGRAM}
+  -DCMAKE_CXX_COMPILER=${CMAKE_CXX_COMPILER}
+  "-DCMAKE_CXX_FLAGS=${CMAKE_CXX_FLAGS}"
+  "-DCMAKE_EXE_LINKER_FLAGS=${CMAKE_EXE_LINKER_FLAGS}")
+
+add_test(NAME downstream_install
+  COMMAND ${CMAKE_COMMAND} ${_fdem_downstream_args}
+          -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/downstream_install
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/downstream/run_install_test.cmake)
+add_test(NAME downstream_subdirectory
+  COMMAND ${CMAKE_COMMAND} ${_fdem_downstream_args}
+          -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/downstream_subdirectory
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/downstream/run_subdirectory_test.cmake)
+set_tests_properties(downstream_install downstream_subdirectory PROPERTIES TIMEOUT 600)

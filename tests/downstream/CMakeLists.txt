@@ -1,0 +1,46 @@
+# A tiny consumer of fdem, configured, built and run by the downstream_install and
+# downstream_subdirectory tests (see run_install_test.cmake and run_subdirectory_test.cmake).
+cmake_minimum_required(VERSION 3.20)
+project(fdem_downstream LANGUAGES CXX)
+
+set(FDEM_SOURCE_DIR "" CACHE PATH
+    "fdem source dir to add_subdirectory(); empty means find_package(fdem) instead")
+set(FDEM_EXPECTED_VERSION "" CACHE STRING "fdem version the program must report (empty: any)")
+set(FDEM_EXPECTED_PREFIX "" CACHE PATH "find_package(fdem) must find fdem under this prefix")
+
+if(FDEM_SOURCE_DIR)
+  add_subdirectory("${FDEM_SOURCE_DIR}" fdem)
+  # As a subproject fdem must not build its own tests, benchmarks or examples.
+  foreach(_t test_version bench_version main_job)
+    if(TARGET ${_t})
+      message(FATAL_ERROR "downstream: fdem as a subproject defined its target ${_t}")
+    endif()
+  endforeach()
+else()
+  if(NOT TARGET fdem::fdem)
+    find_package(fdem REQUIRED)
+  endif()
+  message(STATUS "downstream: found fdem ${fdem_VERSION} in ${fdem_DIR}")
+  if(FDEM_EXPECTED_VERSION AND NOT fdem_VERSION VERSION_EQUAL FDEM_EXPECTED_VERSION)
+    message(FATAL_ERROR "downstream: found fdem ${fdem_VERSION}, expected ${FDEM_EXPECTED_VERSION}")
+  endif()
+  if(FDEM_EXPECTED_PREFIX)
+    file(REAL_PATH "${FDEM_EXPECTED_PREFIX}" _prefix)
+    file(REAL_PATH "${fdem_DIR}" _dir)
+    get_target_property(_inc fdem::fdem INTERFACE_INCLUDE_DIRECTORIES)
+    file(REAL_PATH "${_inc}" _inc)
+    foreach(_p IN ITEMS "${_dir}" "${_inc}")
+      string(FIND "${_p}/" "${_prefix}/" _pos)
+      if(NOT _pos EQUAL 0)
+        message(FATAL_ERROR "downstream: ${_p} is not under the expected prefix ${_prefix}")
+      endif()
+    endforeach()
+  endif()
+endif()
+
+add_executable(downstream main.cpp)
+target_link_libraries(downstream PRIVATE fdem::fdem)
+if(FDEM_EXPECTED_VERSION)
+  target_compile_definitions(downstream PRIVATE
+                             FDEM_DOWNSTREAM_EXPECTED_VERSION="${FDEM_EXPECTED_VERSION}")
+endif()
