@@ -28,6 +28,7 @@ endfunction()
 fdem_add_test(test_version test_version.cpp)
 fdem_add_test(test_build_config test_build_config.cpp)
 fdem_add_test(test_lem test_lem.cpp)
+fdem_add_test(test_geometry test_geometry.cpp)
 # ---- end of test executables -------------------------------------------------------------------
 
 # ---- downstream consumers ----------------------------------------------------------------------

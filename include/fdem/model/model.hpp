@@ -151,6 +151,15 @@ public:
     update_constants();
     rebuild_lists();
   }
+  /// Fixes the DOFs in `mask` of every block in `blocks` (one rebuild for all).
+  template <class Range> void constrain_all(const Range& blocks, unsigned mask) {
+    for (int b : blocks) {
+      check_block(b);
+      fixed_[idx(b)] |= mask;
+    }
+    update_constants();
+    rebuild_lists();
+  }
   /// Frees every DOF of block b.
   void release(int b) {
     check_block(b);

@@ -1,0 +1,173 @@
+// Staged excavation: each stage removes the blocks in its region and relaxes to a verdict
+// before the next; the critical excavation depth is the last stable depth before the first
+// failed one, refined by restarting from the last stable state with smaller steps.
+#pragma once
+
+#include "fdem/excavation/procedure.hpp"
+#include "fdem/integrate/relax.hpp"
+#include "fdem/scene/slope.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <string>
+#include <vector>
+
+namespace fdem {
+
+/// What one stage did.
+struct stage_record {
+  double depth = 0.0;
+  int removed = 0;                 ///< blocks this stage removed
+  relax_result relax;              ///< the stage's relaxation (verdict, steps, slip points...)
+  double monitor_displacement = 0; ///< total displacement of the monitored block [m], if any
+};
+
+/// Removes the active blocks whose centroid lies in `region`; returns how many.
+template <class Space, class T> int excavate(slope_model<Space, T>& sm, const cut& region) {
+  std::vector<int> out;
+  for (int b = 0; b < sm.model.num_blocks(); ++b)
+    if (sm.model.is_active(b) && region.contains(sm.section_centroid[static_cast<std::size_t>(b)]))
+      out.push_back(b);
+  if (!out.empty()) sm.model.remove(out);
+  return static_cast<int>(out.size());
+}
+
+/// Relaxation defaults for slope stages: the failure distance is 10 % of the smallest spacing
+/// (a clipped sliver must not set it).
+inline relax_options slope_relax_defaults(const slope_scene& s, relax_options opt = {}) {
+  if (opt.failure_distance == 0.0)
+    opt.failure_distance = 0.1 * std::min({s.spacing[0], s.spacing[1], s.spacing[2]});
+  return opt;
+}
+
+/// One stage: excavate `region`, start the stage, relax.
+template <class Space, class T, class Stepper>
+stage_record run_stage(slope_model<Space, T>& sm, Stepper& st, double depth, const cut& region,
+                       const relax_options& opt, int monitor = -1) {
+  stage_record r;
+  r.depth = depth;
+  r.removed = excavate(sm, region);
+  sm.model.begin_stage();
+  r.relax = relax(st, sm.model, slope_relax_defaults(sm.scene, opt));
+  if (monitor >= 0) r.monitor_displacement = sm.model.displacement(monitor).norm();
+  return r;
+}
+
+/// Runs a plan stage by stage (after relaxing the unexcavated slope under gravity, recorded as
+/// depth 0); stops after the first stage that is not stable when `stop_at_failure`.
+template <class Space, class T, class Stepper>
+std::vector<stage_record> run_plan(slope_model<Space, T>& sm, Stepper& st,
+                                   const excavation_plan& plan, const relax_options& opt = {},
+                                   int monitor = -1, bool stop_at_failure = true) {
+  std::vector<stage_record> out;
+  out.push_back(run_stage(sm, st, 0.0, cut{-1e300, 1e300}, opt, monitor));
+  if (out.back().relax.verdict != verdict::stable && stop_at_failure) return out;
+  for (const auto& s : plan) {
+    out.push_back(run_stage(sm, st, s.depth, s.region, opt, monitor));
+    if (out.back().relax.verdict != verdict::stable && stop_at_failure) break;
+  }
+  return out;
+}
+
+/// Settings of the critical-depth search.
+struct critical_depth_options {
+  excavation_procedure procedure = excavation_procedure::vertical();
+  double step = 4.0;       ///< coarse depth step [m]
+  double resolution = 1.0; ///< refine until [stable, failed] is at most this wide [m]
+  double max_depth = 0.0;  ///< 0 = as deep as the procedure goes
+  relax_options relax{};
+  int monitor = -1; ///< block whose displacement each stage records
+
+  void validate() const {
+    detail::require_positive("critical depth step [m]", step);
+    detail::require_positive("critical depth resolution [m]", resolution);
+    detail::require_non_negative("critical depth max_depth [m]", max_depth);
+    relax.validate();
+  }
+};
+
+/// The critical excavation depth and how it was found.
+struct critical_depth_result {
+  bool found = false;        ///< a failed stage was met within max_depth
+  double depth = 0.0;        ///< Ds: the last stable depth [m]
+  double failed_depth = 0.0; ///< the first failed depth [m] (bracket [depth, failed_depth])
+  int stages = 0;            ///< relaxations run (including refinement)
+  long steps = 0;            ///< time steps over all stages
+  double wall_seconds = 0.0;
+  std::string reason;
+  std::vector<stage_record> history; ///< every stage in the order run
+  relax_result failure;              ///< the failed stage that closed the bracket
+};
+
+/// Excavates stage by stage until the first stage that is not stable, then bisects the bracket
+/// [last stable, first failed], each trial restarting from the last stable state, until it is
+/// no wider than the resolution. A stage that removes no block is stable by construction.
+template <class Space, class T, class Stepper>
+critical_depth_result find_critical_depth(slope_model<Space, T>& sm, Stepper& st,
+                                          const critical_depth_options& opt = {}) {
+  opt.validate();
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto& g = sm.scene.geometry;
+  const double top = opt.max_depth > 0 ? std::min(opt.max_depth, opt.procedure.max_depth(g))
+                                       : opt.procedure.max_depth(g);
+  critical_depth_result res;
+  auto record = [&](stage_record r) {
+    res.steps += r.relax.steps;
+    ++res.stages;
+    res.history.push_back(std::move(r));
+    return res.history.back().relax.verdict == verdict::stable;
+  };
+  auto stage = [&](double depth) {
+    return run_stage(sm, st, depth, opt.procedure.at(g, depth), opt.relax, opt.monitor);
+  };
+  auto finish = [&]() {
+    res.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return res;
+  };
+  // The unexcavated slope must stand under its own weight. For horizontal layers the whole
+  // front wedge ahead of the final face starts in place: depth 0 means no layer removed yet.
+  if (!record(run_stage(sm, st, 0.0, cut{-1e300, 1e300}, opt.relax, opt.monitor))) {
+    res.found = true;
+    res.failure = res.history.back().relax;
+    res.reason = "the slope fails under its own weight before any excavation";
+    return finish();
+  }
+  double stable = 0.0, failed = -1.0;
+  auto saved = sm.model.save();
+  for (double d = std::min(opt.step, top); d <= top + 1e-9; d = std::min(d + opt.step, top)) {
+    if (record(stage(d))) {
+      stable = d;
+      saved = sm.model.save();
+    } else {
+      failed = d;
+      res.failure = res.history.back().relax;
+      break;
+    }
+    if (d >= top) break;
+  }
+  if (failed < 0) {
+    res.depth = stable;
+    res.failed_depth = stable;
+    res.reason = "no failure up to the deepest stage (" + std::to_string(top) + " m)";
+    return finish();
+  }
+  while (failed - stable > opt.resolution + 1e-9) {
+    sm.model.restore(saved);
+    const double d = 0.5 * (stable + failed);
+    if (record(stage(d))) {
+      stable = d;
+      saved = sm.model.save();
+    } else {
+      failed = d;
+      res.failure = res.history.back().relax;
+    }
+  }
+  sm.model.restore(saved);
+  res.found = true;
+  res.depth = stable;
+  res.failed_depth = failed;
+  res.reason = std::string("first failed stage: ") + res.failure.reason;
+  return finish();
+}
+
+} // namespace fdem
