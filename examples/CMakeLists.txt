@@ -10,4 +10,5 @@ endfunction()
 
 # ---- example executables: add one line per example ---------------------------------------------
 fdem_add_example(main_job main_job.cpp)
+fdem_add_example(accuracy_cost accuracy_cost.cpp)
 # ---- end of example executables ----------------------------------------------------------------

@@ -127,9 +127,12 @@ critical_depth_result find_critical_depth(slope_model<Space, T>& sm, Stepper& st
   // The unexcavated slope must stand under its own weight. For horizontal layers the whole
   // front wedge ahead of the final face starts in place: depth 0 means no layer removed yet.
   if (!record(run_stage(sm, st, 0.0, cut{-1e300, 1e300}, opt.relax, opt.monitor))) {
-    res.found = true;
     res.failure = res.history.back().relax;
-    res.reason = "the slope fails under its own weight before any excavation";
+    const bool undecided = res.failure.verdict == verdict::undecided;
+    res.found = !undecided;
+    res.reason = undecided ? "the unexcavated slope did not reach equilibrium within the step "
+                             "budget (undecided): raise relax.max_steps or the tolerance"
+                           : "the slope fails under its own weight before any excavation";
     return finish();
   }
   double stable = 0.0, failed = -1.0;
@@ -166,7 +169,10 @@ critical_depth_result find_critical_depth(slope_model<Space, T>& sm, Stepper& st
   res.found = true;
   res.depth = stable;
   res.failed_depth = failed;
-  res.reason = std::string("first failed stage: ") + res.failure.reason;
+  res.reason = std::string(res.failure.verdict == verdict::undecided
+                               ? "first stage not shown stable (undecided, counted as failed): "
+                               : "first failed stage: ") +
+               res.failure.reason;
   return finish();
 }
 

@@ -7,6 +7,7 @@
 
 #include "fdem/contact/force_kernel.hpp"
 #include "fdem/damping/damping_policy.hpp"
+#include "fdem/detail/require.hpp"
 #include "fdem/law/contact_law.hpp"
 #include "fdem/parallel/openmp.hpp"
 
@@ -41,6 +42,8 @@ public:
   void do_steps(Model& m, double dt, long n, Hook&& hook = {}, bool diagnose = false) {
     using T = typename Model::scalar;
     using Space = typename Model::space;
+    detail::require_positive("do_steps time step dt [s]", dt); // a NaN step poisons every block
+    detail::require(n >= 0, "do_steps step count", n, "must be >= 0");
     damping.prepare(dt);
     if (diagnose || Damping::kinetic) diag_.resize(static_cast<std::size_t>(m.num_blocks()) * 3);
     auto h = m.hot_view();
@@ -131,11 +134,12 @@ private:
         }
       }
       if constexpr (Record) {
+        // Constrained DOFs carry reactions, not unbalance: only free ones count.
         T f2 = 0, m2 = 0;
         for (int d = 0; d < D; ++d)
-          f2 += F[d] * F[d];
+          if (c.inv_mass[d] != T(0)) f2 += F[d] * F[d];
         for (int r = 0; r < R; ++r)
-          m2 += M[r] * M[r];
+          if (c.inv_inertia[r] != T(0)) m2 += M[r] * M[r];
         diag[3 * b] = static_cast<double>(f2);
         diag[3 * b + 1] = static_cast<double>(m2);
       }
