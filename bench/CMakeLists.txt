@@ -16,5 +16,9 @@ function(fdem_add_benchmark name)
 endfunction()
 
 # ---- benchmark executables: add one line per benchmark file -------------------------------------
-fdem_add_benchmark(bench_version bench_version.cpp)
+# Run them all with scripts/run_benchmarks.sh (JSON under results/bench/); docs/PERFORMANCE.md.
+fdem_add_benchmark(bench_contacts bench_contacts.cpp)
+fdem_add_benchmark(bench_triad bench_triad.cpp)
+fdem_add_benchmark(bench_setup bench_setup.cpp)
+fdem_add_benchmark(bench_effects bench_effects.cpp)
 # ---- end of benchmark executables --------------------------------------------------------------

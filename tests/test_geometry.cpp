@@ -126,7 +126,8 @@ TEST_CASE("polyhedron mass properties: cube, box, oblique parallelepiped", "[geo
   const std::array<vec3, 3> axes{vec3::UnitX(), vec3::UnitY(), vec3::UnitZ()};
   SECTION("cube of side L: V = L^3, I = m L^2/6") {
     const double L = 2.0;
-    const auto ph = fdem::geometry::parallelepiped(axes, {1, 1, 1}, {1 + L, 1 + L, 1 + L}, {0, 1, 2});
+    const auto ph =
+        fdem::geometry::parallelepiped(axes, {1, 1, 1}, {1 + L, 1 + L, 1 + L}, {0, 1, 2});
     REQUIRE(ph.faces.size() == 6);
     const auto m = fdem::geometry::moments(ph);
     CHECK(m.volume == Approx(L * L * L).epsilon(eps));
@@ -223,8 +224,8 @@ TEST_CASE("polyhedron clipping by a plane: volumes by hand", "[geometry]") {
     CHECK(hexagon);
   }
   SECTION("a plane missing the cube keeps all or nothing") {
-    CHECK(fdem::geometry::moments(fdem::geometry::clip(cube, vec3::UnitX(), 2.0, -1, tol))
-              .volume == Approx(1.0).epsilon(eps));
+    CHECK(fdem::geometry::moments(fdem::geometry::clip(cube, vec3::UnitX(), 2.0, -1, tol)).volume ==
+          Approx(1.0).epsilon(eps));
     CHECK(fdem::geometry::clip(cube, vec3::UnitX(), -1.0, -1, tol).faces.empty());
     // Touching the plane with one face only (x <= 0): nothing left.
     CHECK(fdem::geometry::clip(cube, vec3::UnitX(), 0.0, -1, tol).faces.empty());

@@ -29,4 +29,8 @@
 #include "fdem/rockmass/joint_set.hpp"
 #include "fdem/rockmass/material.hpp"
 #include "fdem/scene/slope.hpp"
+#include "fdem/sweep/point.hpp"
+#include "fdem/sweep/progress.hpp"
+#include "fdem/sweep/result_file.hpp"
+#include "fdem/sweep/sweep.hpp"
 #include "fdem/version.hpp"

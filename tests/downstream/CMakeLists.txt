@@ -11,7 +11,7 @@ set(FDEM_EXPECTED_PREFIX "" CACHE PATH "find_package(fdem) must find fdem under 
 if(FDEM_SOURCE_DIR)
   add_subdirectory("${FDEM_SOURCE_DIR}" fdem)
   # As a subproject fdem must not build its own tests, benchmarks or examples.
-  foreach(_t test_version bench_version main_job)
+  foreach(_t test_version bench_version table1)
     if(TARGET ${_t})
       message(FATAL_ERROR "downstream: fdem as a subproject defined its target ${_t}")
     endif()

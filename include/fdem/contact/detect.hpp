@@ -5,6 +5,7 @@
 
 #include "fdem/blocks/block_shape.hpp"
 #include "fdem/contact/patch.hpp"
+#include "fdem/detail/require.hpp"
 #include "fdem/geometry/polygon.hpp"
 #include "fdem/geometry/polyhedron.hpp"
 
@@ -22,6 +23,11 @@ namespace fdem {
 struct detection_options {
   double plane_tolerance = 1e-6;   ///< coplanarity, as a fraction of the median block size
   double min_area_fraction = 1e-6; ///< smallest patch kept, fraction of the median size squared
+
+  void validate() const {
+    detail::require_non_negative("detection_options.plane_tolerance", plane_tolerance);
+    detail::require_non_negative("detection_options.min_area_fraction", min_area_fraction);
+  }
 };
 
 namespace detail {
@@ -181,6 +187,7 @@ inline void add_patches(const block_shape<space_3d>& sa, const block_shape<space
 template <class Space>
 std::vector<contact_patch<Space>> detect_contacts(const std::vector<block_shape<Space>>& shapes,
                                                   const detection_options& opt = {}) {
+  opt.validate();
   const double size = detail::median_extent(shapes);
   const double tol = opt.plane_tolerance * size;
   const double min_area = opt.min_area_fraction * (Space::dim == 3 ? size * size : size);

@@ -4,6 +4,7 @@
 #pragma once
 
 #include "fdem/contact/patch.hpp"
+#include "fdem/detail/require.hpp"
 #include "fdem/geometry/polygon.hpp"
 
 #include <Eigen/Dense>
@@ -19,6 +20,19 @@ namespace fdem {
 template <class Space> struct lump_points { std::array<double, Space::points> a{}, b{}, area{}; };
 
 namespace detail {
+
+/// A rule needs a patch with positive finite area: a segment (2 ends) in plane strain, a polygon
+/// of at least 3 vertices in 3D. Anything else is refused before a point is placed.
+inline void check_patch(const contact_patch<plane_strain>& p) {
+  require(p.outline.size() == 2, "contact patch outline size", p.outline.size(),
+          "a plane-strain patch is a segment with 2 ends");
+  require_positive("contact patch area [m^2/m]", p.area);
+}
+inline void check_patch(const contact_patch<space_3d>& p) {
+  require(p.outline.size() >= 3, "contact patch outline size", p.outline.size(),
+          "a 3D patch is a polygon with at least 3 vertices");
+  require_positive("contact patch area [m^2]", p.area);
+}
 
 /// Non-negative weights w (sum A, first moments A c = 0 about the centroid) at the given points,
 /// closest to equal shares: the minimum-norm correction, with points whose weight would go
@@ -97,12 +111,14 @@ inline std::array<geometry::vec2, 4> extreme_quad(const geometry::polygon& poly)
 struct corner_rule {
   static constexpr const char* name = "corner";
   lump_points<plane_strain> operator()(const contact_patch<plane_strain>& p) const {
+    detail::check_patch(p);
     lump_points<plane_strain> lp;
     lp.a = {p.outline[0].x(), p.outline[1].x()};
     lp.area = {0.5 * p.area, 0.5 * p.area};
     return lp;
   }
   lump_points<space_3d> operator()(const contact_patch<space_3d>& p) const {
+    detail::check_patch(p);
     const auto q = detail::extreme_quad(p.outline);
     const auto w = detail::centroid_weights(q, p.area);
     lump_points<space_3d> lp;
@@ -121,6 +137,7 @@ struct corner_rule {
 struct gauss_rule {
   static constexpr const char* name = "gauss";
   lump_points<plane_strain> operator()(const contact_patch<plane_strain>& p) const {
+    detail::check_patch(p);
     const double half = 0.5 * (p.outline[1].x() - p.outline[0].x()) / std::sqrt(3.0);
     lump_points<plane_strain> lp;
     lp.a = {-half, half};
@@ -128,6 +145,7 @@ struct gauss_rule {
     return lp;
   }
   lump_points<space_3d> operator()(const contact_patch<space_3d>& p) const {
+    detail::check_patch(p);
     const auto m = geometry::moments(p.outline);
     // The patch frame is principal, so i_xy ~ 0: sqrt(I/A) is the radius of gyration per axis.
     const double ra = std::sqrt(std::max(m.i_yy, 0.0) / m.area);
@@ -148,6 +166,7 @@ struct gauss_rule {
 struct centre_rule {
   static constexpr const char* name = "centre";
   template <class Space> lump_points<Space> operator()(const contact_patch<Space>& p) const {
+    detail::check_patch(p);
     lump_points<Space> lp;
     for (auto& s : lp.area)
       s = p.area / Space::points;

@@ -10,6 +10,7 @@
 #include <chrono>
 #include <cmath>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace fdem {
@@ -24,6 +25,10 @@ struct stage_record {
 
 /// Removes the active blocks whose centroid lies in `region`; returns how many.
 template <class Space, class T> int excavate(slope_model<Space, T>& sm, const cut& region) {
+  // A NaN bound would make contains() false everywhere: a stage that silently removes nothing.
+  detail::require(!std::isnan(region.y_face), "cut y_face [m]", region.y_face, "must not be NaN");
+  detail::require(!std::isnan(region.z_floor), "cut z_floor [m]", region.z_floor,
+                  "must not be NaN");
   std::vector<int> out;
   for (int b = 0; b < sm.model.num_blocks(); ++b)
     if (sm.model.is_active(b) && region.contains(sm.section_centroid[static_cast<std::size_t>(b)]))
@@ -44,6 +49,8 @@ inline relax_options slope_relax_defaults(const slope_scene& s, relax_options op
 template <class Space, class T, class Stepper>
 stage_record run_stage(slope_model<Space, T>& sm, Stepper& st, double depth, const cut& region,
                        const relax_options& opt, int monitor = -1) {
+  detail::require(monitor >= -1 && monitor < sm.model.num_blocks(), "stage monitor block", monitor,
+                  "must be -1 (none) or a block index of the model");
   stage_record r;
   r.depth = depth;
   r.removed = excavate(sm, region);
@@ -77,11 +84,24 @@ struct critical_depth_options {
   double max_depth = 0.0;  ///< 0 = as deep as the procedure goes
   relax_options relax{};
   int monitor = -1; ///< block whose displacement each stage records
+  /// How the bracket [last stable, first failed] of the coarse stages is refined. `bisect`
+  /// halves it, each trial from the last stable state: right when stability falls monotonically
+  /// with depth. `march` restarts from the stable state `march_back` coarse stages before the
+  /// last stable one and advances by `resolution` to the first failure. It also finds a failure
+  /// that the coarse step jumped over within those stages: in a blocky slope stability is not
+  /// monotonic, a joint plane's wedge being heaviest when the cut first exposes its toe.
+  enum refine_type { bisect, march };
+  refine_type refine = bisect;
+  int march_back = 1; ///< coarse stable stages to back off before marching (`march` only)
 
   void validate() const {
+    detail::require(march_back >= 0, "critical_depth_options.march_back", march_back,
+                    "must be >= 0");
     detail::require_positive("critical depth step [m]", step);
     detail::require_positive("critical depth resolution [m]", resolution);
     detail::require_non_negative("critical depth max_depth [m]", max_depth);
+    detail::require(monitor >= -1, "critical_depth_options.monitor", monitor,
+                    "must be -1 (none) or a block index");
     relax.validate();
   }
 };
@@ -99,9 +119,10 @@ struct critical_depth_result {
   relax_result failure;              ///< the failed stage that closed the bracket
 };
 
-/// Excavates stage by stage until the first stage that is not stable, then bisects the bracket
-/// [last stable, first failed], each trial restarting from the last stable state, until it is
-/// no wider than the resolution. A stage that removes no block is stable by construction.
+/// Excavates stage by stage until the first stage that is not stable, then refines the bracket
+/// [last stable, first failed] until it is no wider than the resolution: by bisection, each
+/// trial restarting from the last stable state, or by marching (critical_depth_options::refine).
+/// A stage that removes no block is stable by construction.
 template <class Space, class T, class Stepper>
 critical_depth_result find_critical_depth(slope_model<Space, T>& sm, Stepper& st,
                                           const critical_depth_options& opt = {}) {
@@ -110,6 +131,11 @@ critical_depth_result find_critical_depth(slope_model<Space, T>& sm, Stepper& st
   const auto& g = sm.scene.geometry;
   const double top = opt.max_depth > 0 ? std::min(opt.max_depth, opt.procedure.max_depth(g))
                                        : opt.procedure.max_depth(g);
+  // A procedure that cannot reach its own deepest stage (say a horizontal-layer final depth of
+  // 0 or beyond the slope) is refused now, not after the depth-0 relaxation has run.
+  opt.procedure.at(g, top);
+  detail::require(opt.monitor < sm.model.num_blocks(), "critical_depth_options.monitor",
+                  opt.monitor, "must be -1 (none) or a block index of the model");
   critical_depth_result res;
   auto record = [&](stage_record r) {
     res.steps += r.relax.steps;
@@ -137,10 +163,17 @@ critical_depth_result find_critical_depth(slope_model<Space, T>& sm, Stepper& st
   }
   double stable = 0.0, failed = -1.0;
   auto saved = sm.model.save();
+  // The last march_back + 1 stable coarse states, oldest first (march only).
+  std::vector<std::pair<double, decltype(saved)>> recent{{0.0, saved}};
   for (double d = std::min(opt.step, top); d <= top + 1e-9; d = std::min(d + opt.step, top)) {
     if (record(stage(d))) {
       stable = d;
       saved = sm.model.save();
+      if (opt.refine == critical_depth_options::march) {
+        recent.emplace_back(d, saved);
+        if (recent.size() > static_cast<std::size_t>(opt.march_back) + 1)
+          recent.erase(recent.begin());
+      }
     } else {
       failed = d;
       res.failure = res.history.back().relax;
@@ -153,6 +186,34 @@ critical_depth_result find_critical_depth(slope_model<Space, T>& sm, Stepper& st
     res.failed_depth = stable;
     res.reason = "no failure up to the deepest stage (" + std::to_string(top) + " m)";
     return finish();
+  }
+  if (opt.refine == critical_depth_options::march &&
+      failed - recent.front().first > opt.resolution + 1e-9) {
+    // From the oldest kept stable state, stages every `resolution` until the first that is not
+    // stable; one that holds where the coarse stage failed (another path) marches on.
+    stable = recent.front().first;
+    sm.model.restore(recent.front().second);
+    saved = recent.front().second;
+    failed = -1.0;
+    for (double d = std::min(stable + opt.resolution, top); d <= top + 1e-9;
+         d = std::min(d + opt.resolution, top)) {
+      if (record(stage(d))) {
+        stable = d;
+        saved = sm.model.save();
+      } else {
+        failed = d;
+        res.failure = res.history.back().relax;
+        break;
+      }
+      if (d >= top) break;
+    }
+    if (failed < 0) {
+      res.depth = stable;
+      res.failed_depth = stable;
+      res.reason = "no failure up to the deepest stage (" + std::to_string(top) +
+                   " m) when marching from " + std::to_string(recent.front().first) + " m";
+      return finish();
+    }
   }
   while (failed - stable > opt.resolution + 1e-9) {
     sm.model.restore(saved);

@@ -1,8 +1,10 @@
 // The dynamic-relaxation stepper: central-difference (leapfrog) integration of rigid blocks under
-// contact forces, gravity and a damping policy. One step = contact forces (per contact, into
-// contact-ordered arrays), then per block: gather its contacts in a fixed order, damp, integrate.
-// The sum order never depends on the thread count, so results are bitwise identical for any
-// number of threads. No allocation, virtual call or exception inside a step.
+// contact forces, gravity and a damping policy. One step is one sweep over the blocks in index
+// order: each contact is computed at its earlier block (from the state at the start of the step)
+// and added to both blocks' sums, and each block is damped and integrated as soon as all its
+// contacts are in, while its data are still in cache. Each block sums its contacts in ascending
+// contact order whatever the thread count, so results are bitwise identical for any number of
+// threads. No allocation, virtual call or exception inside a step.
 #pragma once
 
 #include "fdem/contact/force_kernel.hpp"
@@ -12,10 +14,20 @@
 #include "fdem/parallel/openmp.hpp"
 
 #include <cmath>
+#include <cstdint>
 #include <type_traits>
+#include <utility>
 #include <vector>
 
 namespace fdem {
+
+namespace detail {
+/// Whether a contact law has validate() (user laws need not).
+template <class L, class = void> struct has_validate : std::false_type {};
+template <class L>
+struct has_validate<L, std::void_t<decltype(std::declval<const L&>().validate())>>
+    : std::true_type {};
+} // namespace detail
 
 /// A per-step hook that does nothing (skipped at compile time).
 struct no_hook {
@@ -29,6 +41,9 @@ public:
   using damping_type = Damping;
   Law law{};
   Damping damping{};
+  /// Models with fewer active contacts step on one thread: a team's barriers cost more than the
+  /// work (results are the same either way).
+  int min_parallel_contacts = 256;
 
   dynamic_relaxation() = default;
   dynamic_relaxation(Law l, Damping d) : law(l), damping(d) {}
@@ -44,24 +59,43 @@ public:
     using Space = typename Model::space;
     detail::require_positive("do_steps time step dt [s]", dt); // a NaN step poisons every block
     detail::require(n >= 0, "do_steps step count", n, "must be >= 0");
+    if constexpr (detail::has_validate<Law>::value) law.validate();
     damping.prepare(dt);
     if (diagnose || Damping::kinetic) diag_.resize(static_cast<std::size_t>(m.num_blocks()) * 3);
     auto h = m.hot_view();
     double* diag = diag_.empty() ? nullptr : diag_.data();
     const T tdt = static_cast<T>(dt);
-#pragma omp parallel
+#pragma omp parallel if (h.n_active_contacts >= min_parallel_contacts)
     {
-      for (long s = 0; s < n; ++s) {
-        int b0, b1;
-        parallel::my_range(h.n_active_contacts, b0, b1);
-        detail::contact_forces<Space>(h, law, tdt, b0, b1);
+      // This thread's share of the sweep: blocks [blo, bhi), the free ones [f0, f1) of the free
+      // list; blocks [zone, bhi) have contacts with the next share's blocks.
+      const share sh = sweep_share(h);
+      const int f0 = lower_index(h.free_blocks, 0, h.n_free_blocks, sh.blo);
+      const int f1 = lower_index(h.free_blocks, f0, h.n_free_blocks, sh.bhi);
+      reset_sums<Space>(h, sh.blo, sh.bhi);
 #pragma omp barrier
-        parallel::my_range(h.n_free_blocks, b0, b1);
-        const bool record = Damping::kinetic || (diagnose && s == n - 1);
-        if (record)
-          update_blocks<Space, true>(h, tdt, b0, b1, diag);
-        else
-          update_blocks<Space, false>(h, tdt, b0, b1, diag);
+      for (long s = 0; s < n; ++s) {
+        // Phase A: the contacts that reach into the next share, before it moves its blocks.
+        if (sh.zone < sh.bhi)
+          detail::contacts_reaching<Space>(h, law, tdt, h.own_offset[sh.zone], h.own_offset[sh.bhi],
+                                           sh.bhi);
+#pragma omp barrier
+        // Phase B: the sweep over this share's blocks. Contact forces are written out (out_f,
+        // out_m) in the last step only: the blocks' sums need no copy, and it saves the bytes.
+        const bool last = s == n - 1;
+        if constexpr (Damping::kinetic) {
+          if (last)
+            sweep<Space, true, true>(h, tdt, sh, f0, diag);
+          else
+            sweep<Space, true, false>(h, tdt, sh, f0, diag);
+        } else {
+          if (!last)
+            sweep<Space, false, false>(h, tdt, sh, f0, diag);
+          else if (diagnose)
+            sweep<Space, true, true>(h, tdt, sh, f0, diag);
+          else
+            sweep<Space, false, true>(h, tdt, sh, f0, diag);
+        }
 #pragma omp barrier
         if constexpr (Damping::kinetic) {
 #pragma omp single
@@ -74,7 +108,7 @@ public:
             last_ke_ = reset_ ? 0.0 : ke;
           }
           if (reset_) {
-            for (int q = b0; q < b1; ++q) {
+            for (int q = f0; q < f1; ++q) {
               auto& k = h.kin[h.free_blocks[q]];
               for (auto& v : k.v)
                 v = T(0);
@@ -99,6 +133,89 @@ public:
   void reset() { last_ke_ = 0.0; }
 
 private:
+  /// Blocks per chunk of the sweep: a chunk's own contacts are computed, then its free blocks
+  /// are integrated while their sums and state are still in L1.
+  static constexpr int chunk = 32;
+
+  /// First index in [lo, hi) of the ascending array `a` whose value is >= v (hi if none).
+  static int lower_index(const std::int32_t* a, int lo, int hi, int v) {
+    while (lo < hi) {
+      const int mid = lo + (hi - lo) / 2;
+      if (a[mid] < v)
+        lo = mid + 1;
+      else
+        hi = mid;
+    }
+    return lo;
+  }
+
+  struct share {
+    int blo, bhi, zone;
+  };
+
+  /// This thread's share of the block range: equal parts of (own contacts + blocks). The
+  /// results never depend on it: each contact is computed once from the state at the start of
+  /// the step, and each block sums its contacts in ascending order. A share must not have
+  /// contacts past the next share (it would race with it); tiny models where one would are
+  /// swept by one thread.
+  template <class Hot> static share sweep_share(const Hot& h) {
+    const int nt = parallel::team_size(), t = parallel::thread_id(), nb = h.n_blocks;
+    const long long total = static_cast<long long>(h.own_offset[nb]) + nb;
+    auto start = [&](int k) {
+      if (k <= 0) return 0;
+      if (k >= nt) return nb;
+      const long long want = total * k / nt;
+      int lo = 0, hi = nb;
+      while (lo < hi) { // first b with own_offset[b] + b >= want
+        const int mid = lo + (hi - lo) / 2;
+        if (static_cast<long long>(h.own_offset[mid]) + mid < want)
+          lo = mid + 1;
+        else
+          hi = mid;
+      }
+      return lo;
+    };
+    bool split = nt > 1;
+    for (int k = 1; k + 1 < nt && split; ++k) {
+      const int b = start(k);
+      split = b == 0 || h.reach[b - 1] < start(k + 1);
+    }
+    share s;
+    s.blo = split ? start(t) : (t == 0 ? 0 : nb);
+    s.bhi = split ? start(t + 1) : nb;
+    s.zone = s.bhi < nb ? lower_index(h.reach, s.blo, s.bhi, s.bhi) : s.bhi;
+    return s;
+  }
+
+  /// Sums of blocks [b0, b1) back to (weight, 0), ready for the next step's contacts.
+  template <class Space, class Hot> static void reset_sums(const Hot& h, int b0, int b1) {
+    constexpr int D = Space::dim, W = Space::dim + Space::rot;
+    for (int b = b0; b < b1; ++b) {
+      auto* a = h.acc + static_cast<std::ptrdiff_t>(b) * W;
+      const auto& c = h.cst[b];
+      for (int d = 0; d < D; ++d)
+        a[d] = c.weight[d];
+      for (int r = D; r < W; ++r)
+        a[r] = 0;
+    }
+  }
+
+  /// Phase B in chunks of blocks: each chunk's own contacts (those reaching the next share were
+  /// computed in phase A: only their own half is added), then its free blocks; `fq` walks the
+  /// free list.
+  template <class Space, bool Record, bool Out, class Hot, class T>
+  void sweep(const Hot& h, T dt, const share& sh, int fq, double* diag) const {
+    for (int b = sh.blo; b < sh.bhi; b += chunk) {
+      const int e = b + chunk < sh.bhi ? b + chunk : sh.bhi;
+      detail::contacts_sweep<Space, Out>(h, law, dt, h.own_offset[b], h.own_offset[e],
+                                         e <= sh.zone ? h.n_blocks : sh.bhi);
+      const int fe = lower_index(h.free_blocks, fq, h.n_free_blocks, e);
+      update_blocks<Space, Record>(h, dt, fq, fe, diag);
+      reset_sums<Space>(h, b, e);
+      fq = fe;
+    }
+  }
+
   template <class Space, bool Record, class Hot, class T>
   void update_blocks(const Hot& h, T dt, int begin, int end, double* diag) const {
     constexpr int D = Space::dim, R = Space::rot;
@@ -106,33 +223,12 @@ private:
       const int b = h.free_blocks[q];
       auto& k = h.kin[b];
       const auto& c = h.cst[b];
+      const T* sum = h.acc + static_cast<std::ptrdiff_t>(b) * (D + R);
       T F[D], M[R];
       for (int d = 0; d < D; ++d)
-        F[d] = c.weight[d];
+        F[d] = sum[d];
       for (int r = 0; r < R; ++r)
-        M[r] = T(0);
-      for (int e = h.list_offset[b]; e < h.list_offset[b + 1]; ++e) {
-        const int entry = h.list_entry[e];
-        const int ct = entry >> 1;
-        const T sgn = (entry & 1) ? T(1) : T(-1);
-        const T* f = h.out_f + static_cast<std::ptrdiff_t>(ct) * D;
-        const T* mo = h.out_m + static_cast<std::ptrdiff_t>(ct) * R;
-        const T* p = h.p0 + static_cast<std::ptrdiff_t>(ct) * D;
-        if constexpr (D == 2) {
-          const T ry = p[0] - k.c[0], rz = p[1] - k.c[1];
-          F[0] += sgn * f[0];
-          F[1] += sgn * f[1];
-          M[0] += sgn * (mo[0] + ry * f[1] - rz * f[0]);
-        } else {
-          const T r0 = p[0] - k.c[0], r1 = p[1] - k.c[1], r2 = p[2] - k.c[2];
-          F[0] += sgn * f[0];
-          F[1] += sgn * f[1];
-          F[2] += sgn * f[2];
-          M[0] += sgn * (mo[0] + r1 * f[2] - r2 * f[1]);
-          M[1] += sgn * (mo[1] + r2 * f[0] - r0 * f[2]);
-          M[2] += sgn * (mo[2] + r0 * f[1] - r1 * f[0]);
-        }
-      }
+        M[r] = sum[D + r];
       if constexpr (Record) {
         // Constrained DOFs carry reactions, not unbalance: only free ones count.
         T f2 = 0, m2 = 0;

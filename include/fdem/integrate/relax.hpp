@@ -11,6 +11,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -32,6 +33,11 @@ inline const char* to_string(verdict v) {
 /// Convergence and failure criteria of a relaxation.
 struct relax_options {
   double tolerance = 1e-5; ///< stable when the unbalanced-force ratio stays below this
+  /// Stable also needs the kinetic ratio (the force that each block's motion stands for, see
+  /// relax_result::kinetic_ratio) below this; 0 = `tolerance`. A block sliding at a steady speed
+  /// is in force balance (friction equals the drive) but not at rest: without this a slide with
+  /// a driving imbalance below `tolerance` would be called stable.
+  double kinetic_tolerance = 0.0;
   long max_steps = 200000; ///< step budget of this relaxation
   int check_interval = 20; ///< steps between convergence checks (and observer calls)
   int confirmations = 2;   ///< consecutive checks below tolerance needed for `stable`
@@ -49,6 +55,7 @@ struct relax_options {
 
   void validate() const {
     detail::require_positive("relax_options.tolerance", tolerance);
+    detail::require_non_negative("relax_options.kinetic_tolerance", kinetic_tolerance);
     detail::require(max_steps > 0, "relax_options.max_steps", max_steps, "must be > 0");
     detail::require(check_interval > 0, "relax_options.check_interval", check_interval,
                     "must be > 0");
@@ -59,6 +66,12 @@ struct relax_options {
                         time_step_factor <= 1,
                     "relax_options.time_step_factor", time_step_factor, "must be in (0, 1]");
     detail::require_non_negative("relax_options.reference_force [N]", reference_force);
+    detail::require(energy_windows >= 0, "relax_options.energy_windows", energy_windows,
+                    "must be >= 0 (0 disables the energy criterion)");
+    detail::require(energy_windows == 0 || energy_window_steps > 0,
+                    "relax_options.energy_window_steps", energy_window_steps,
+                    "must be > 0 while the energy criterion is on");
+    detail::require_non_negative("relax_options.moving_fraction", moving_fraction);
   }
 };
 
@@ -69,6 +82,11 @@ struct relax_result {
   long steps = 0;
   double dt = 0.0;
   double ratio = 0.0; ///< last unbalanced-force ratio
+  /// Last kinetic ratio: max over free blocks of omega_b sqrt(2 m_b KE_b) / reference force,
+  /// the force amplitude of an elastic oscillation with the block's kinetic energy (omega_b the
+  /// block's frequency bound, real mass; independent of density scaling). It decays with the
+  /// unbalanced-force ratio as a model settles, and stays up while a block keeps moving.
+  double kinetic_ratio = 0.0;
   double kinetic_energy = 0.0;
   double max_displacement = 0.0; ///< since the stage began [m]
   double wall_seconds = 0.0;
@@ -83,10 +101,11 @@ template <class Model> double choose_time_step(const Model& m, const relax_optio
   const double limit = m.stable_time_step(1.0);
   if (opt.time_step > 0) {
     if (opt.time_step > limit) {
-      detail::require(false, "relax_options.time_step [s]", opt.time_step,
-                      ("exceeds the stable limit 2/omega_max = " + std::to_string(limit) +
-                       " s; use a smaller step or density scaling")
-                          .c_str());
+      std::ostringstream why; // the limit at full precision: to_string would print 0.000012
+      why.precision(17);
+      why << "exceeds the stable limit 2/omega_max = " << limit
+          << " s; use a smaller step or density scaling";
+      detail::require(false, "relax_options.time_step [s]", opt.time_step, why.str().c_str());
     }
     return opt.time_step;
   }
@@ -118,11 +137,13 @@ relax_result relax(Stepper& stepper, Model& m, const relax_options& opt = {},
   detail::require(ref > 0, "unbalanced-force reference [N]", ref,
                   "is zero (no gravity on the free blocks): set relax_options.reference_force");
   // Moments count as forces at the block's radius of gyration.
-  std::vector<double> inv_gyration2;
+  std::vector<double> inv_gyration2, kinetic_weight;
   for (int b : m.free_blocks()) {
     const double L = std::max(0.5 * m.min_dimension(b), 1e-12);
     inv_gyration2.push_back(1.0 / (L * L));
+    kinetic_weight.push_back(2.0 * m.omega_squared_bound(b) * m.real_mass(b));
   }
+  const double kinetic_tol = opt.kinetic_tolerance > 0 ? opt.kinetic_tolerance : opt.tolerance;
   stepper.reset();
   int below = 0, rises = 0;
   double window_ke = -1.0;
@@ -133,19 +154,22 @@ relax_result relax(Stepper& stepper, Model& m, const relax_options& opt = {},
     stepper.do_steps(m, res.dt, n, no_hook{}, true);
     steps += n;
     const auto& dg = stepper.diagnostics();
-    double worst = 0.0, ke = 0.0, dmax = 0.0;
+    double worst = 0.0, ke = 0.0, dmax = 0.0, kin2 = 0.0;
     const auto& fb = m.free_blocks();
     for (std::size_t q = 0; q < fb.size(); ++q) {
       const std::size_t b = static_cast<std::size_t>(fb[q]);
       worst = std::max({worst, dg[3 * b], dg[3 * b + 1] * inv_gyration2[q]});
       ke += dg[3 * b + 2];
+      kin2 = std::max(kin2, kinetic_weight[q] * dg[3 * b + 2]);
       dmax = std::max(dmax, m.stage_displacement(fb[q]).squaredNorm());
     }
     res.ratio = std::sqrt(worst) / ref;
+    res.kinetic_ratio = std::sqrt(kin2) / ref;
     res.kinetic_energy = ke;
     res.max_displacement = std::sqrt(dmax);
     res.steps = steps;
-    if (!std::isfinite(res.ratio) || !std::isfinite(ke) || !std::isfinite(res.max_displacement)) {
+    if (!std::isfinite(res.ratio) || !std::isfinite(res.kinetic_ratio) || !std::isfinite(ke) ||
+        !std::isfinite(res.max_displacement)) {
       res.verdict = verdict::failed;
       res.diverged = true;
       res.reason = "diverged: a non-finite force or displacement appeared";
@@ -160,15 +184,17 @@ relax_result relax(Stepper& stepper, Model& m, const relax_options& opt = {},
           "a block moved more than the failure distance " + std::to_string(fail_dist) + " m";
       break;
     }
-    below = res.ratio < opt.tolerance ? below + 1 : 0;
+    below = res.ratio < opt.tolerance && res.kinetic_ratio < kinetic_tol ? below + 1 : 0;
     if (below >= opt.confirmations) {
       res.verdict = verdict::stable;
-      res.reason = "unbalanced-force ratio below tolerance";
+      res.reason = "unbalanced-force and kinetic ratios below tolerance";
       break;
     }
     if (opt.energy_windows > 0 && steps >= next_window) {
       next_window += opt.energy_window_steps;
-      rises = (window_ke >= 0 && ke > window_ke && res.ratio > 1e3 * opt.tolerance) ? rises + 1 : 0;
+      // Out of balance: by force, or by motion (a slide whose drive is below the tolerance).
+      const bool out_of_balance = std::max(res.ratio, res.kinetic_ratio) > 1e3 * opt.tolerance;
+      rises = (window_ke >= 0 && ke > window_ke && out_of_balance) ? rises + 1 : 0;
       window_ke = ke;
       if (rises >= opt.energy_windows) {
         res.verdict = verdict::failed;

@@ -3,6 +3,7 @@
 // whose hooks compile to nothing (LIGGGHTS-style), so a scene pays only for what it asks for.
 #pragma once
 
+#include "fdem/detail/require.hpp"
 #include "fdem/law/point_state.hpp"
 
 #include <cmath>
@@ -91,6 +92,7 @@ template <class Residual = keep_cohesion> struct mohr_coulomb {
 /// Contact damping slot: none.
 struct no_contact_damping {
   static constexpr bool active = false;
+  void validate() const {}
   template <int NS, class T>
   void add(const material_coeffs<T>&, T, T, T, const T*, std::uint8_t, T&, T*) const {}
 };
@@ -101,6 +103,8 @@ struct no_contact_damping {
 struct contact_dashpot {
   static constexpr bool active = true;
   double beta = 1e-4; ///< [s]: dashpot coefficient over spring stiffness
+  /// A negative beta would feed energy in; NaN would poison every force.
+  void validate() const { detail::require_non_negative("contact_dashpot.beta [s]", beta); }
   template <int NS, class T>
   void add(const material_coeffs<T>& m, T area, T dun, T dvn, const T* dvs, std::uint8_t flags,
            T& fn, T* fs) const {
@@ -119,6 +123,9 @@ struct contact_law {
   using strength_type = Strength;
   using damping_type = Damping;
   Damping damping{};
+
+  /// Throws invalid_parameter for a bad slot parameter (the stepper calls it before stepping).
+  void validate() const { damping.validate(); }
 
   /// Evaluates one lump point: updates its stored shear force and flags, returns the forces on
   /// block j in the patch frame (normal, then shear components) including contact damping.

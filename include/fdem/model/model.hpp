@@ -80,6 +80,7 @@ public:
                             static_cast<T>(materials[k].tensile_strength)});
     }
     material_defs_ = std::move(materials);
+    check_shapes();
     init_blocks(density);
     init_contacts(detect_contacts(shapes_, detection), rule);
     set_gravity(Eigen::Vector3d(0, 0, -9.81));
@@ -183,15 +184,23 @@ public:
   void remove(int b) { remove(std::vector<int>{b}); }
 
   // --- state
-  vec displacement(int b) const { return vec_of(kin_[idx(b)].u); }
+  vec displacement(int b) const {
+    check_block(b);
+    return vec_of(kin_[idx(b)].u);
+  }
   Eigen::Matrix<double, R, 1> rotation(int b) const {
+    check_block(b);
     Eigen::Matrix<double, R, 1> r;
     for (int k = 0; k < R; ++k)
       r(k) = static_cast<double>(kin_[idx(b)].th[k]);
     return r;
   }
-  vec velocity(int b) const { return vec_of(kin_[idx(b)].v); }
+  vec velocity(int b) const {
+    check_block(b);
+    return vec_of(kin_[idx(b)].v);
+  }
   Eigen::Matrix<double, R, 1> angular_velocity(int b) const {
+    check_block(b);
     Eigen::Matrix<double, R, 1> r;
     for (int k = 0; k < R; ++k)
       r(k) = static_cast<double>(kin_[idx(b)].w[k]);
@@ -200,11 +209,14 @@ public:
   /// Sets a block's velocity (initial conditions for dynamics tests).
   void set_velocity(int b, const vec& v) {
     check_block(b);
+    detail::require(v.allFinite(), "block velocity [m/s]", v.transpose(), "must be finite");
     for (int d = 0; d < D; ++d)
       kin_[idx(b)].v[d] = static_cast<T>(v(d));
   }
   void set_angular_velocity(int b, const Eigen::Matrix<double, R, 1>& w) {
     check_block(b);
+    detail::require(w.allFinite(), "block angular velocity [rad/s]", w.transpose(),
+                    "must be finite");
     for (int k = 0; k < R; ++k)
       kin_[idx(b)].w[k] = static_cast<T>(w(k));
   }
@@ -263,6 +275,8 @@ public:
   /// equilibrium is unchanged. Returns the largest scale applied.
   double scale_density_for(double dt, double factor = 0.8) {
     detail::require_positive("density scaling time step [s]", dt);
+    detail::require(std::isfinite(factor) && factor > 0 && factor <= 1,
+                    "density scaling time step factor", factor, "must be in (0, 1]");
     double worst = 1.0;
     for (std::size_t b = 0; b < shapes_.size(); ++b) {
       const double need = omega2_[b] * dt * dt / (4.0 * factor * factor);
@@ -284,6 +298,11 @@ public:
   };
   /// Kinetic energy (dynamic masses), elastic energy stored in the springs and the potential of
   /// gravity relative to the initial configuration, over active blocks and contacts.
+  /// During a run the terms are not all of one instant: the kinetic energy is that of the
+  /// half-step velocities, the normal springs are at the current displacements, and the shear
+  /// springs (stored incrementally) at the displacements of the last force evaluation, one step
+  /// earlier. Each offset is O(omega dt) of the energy in motion, and none accumulates; at rest
+  /// all three agree.
   energy_terms energy() const {
     energy_terms e;
     for (int b : free_blocks_)
@@ -351,34 +370,46 @@ public:
     const T *normal, *tangent, *p0, *off_a, *off_b, *area;
     T* fs;
     std::uint8_t* flags;
+    /// Per contact, from the last step of the last do_steps call (and from contact_forces): the
+    /// force on block j (D) and its moment about the patch centroid (R).
     T *out_f, *out_m;
+    T* acc; ///< per block: force and moment sums (the stepper's scratch), D + R per block
     const material_coeffs<T>* materials;
     const std::int32_t *active_contacts, *free_blocks, *list_offset, *list_entry;
-    int n_active_contacts, n_free_blocks;
+    /// The sweep: active contacts [own_offset[b], own_offset[b + 1]) are those whose earlier
+    /// block is b; reach[b] is the largest block index that blocks 0..b share a contact with.
+    const std::int32_t *own_offset, *reach;
+    int n_active_contacts, n_free_blocks, n_blocks;
   };
   hot hot_view() {
-    return hot{kin_.data(),
-               cst_.data(),
-               ci_.data(),
-               cj_.data(),
-               cmat_.data(),
-               normal_.data(),
-               tangent_.data(),
-               p0_.data(),
-               off_a_.data(),
-               off_b_.data(),
-               area_.data(),
-               fs_.data(),
-               flags_.data(),
-               out_f_.data(),
-               out_m_.data(),
-               materials_.data(),
-               active_contacts_.data(),
-               free_blocks_.data(),
-               list_offset_.data(),
-               list_entry_.data(),
-               num_active_contacts(),
-               num_free_blocks()};
+    hot h;
+    h.kin = kin_.data();
+    h.cst = cst_.data();
+    h.ci = ci_.data();
+    h.cj = cj_.data();
+    h.cmat = cmat_.data();
+    h.normal = normal_.data();
+    h.tangent = tangent_.data();
+    h.p0 = p0_.data();
+    h.off_a = off_a_.data();
+    h.off_b = off_b_.data();
+    h.area = area_.data();
+    h.fs = fs_.data();
+    h.flags = flags_.data();
+    h.out_f = out_f_.data();
+    h.out_m = out_m_.data();
+    h.acc = acc_.data();
+    h.materials = materials_.data();
+    h.active_contacts = active_contacts_.data();
+    h.free_blocks = free_blocks_.data();
+    h.list_offset = list_offset_.data();
+    h.list_entry = list_entry_.data();
+    h.own_offset = own_offset_.data();
+    h.reach = reach_.data();
+    h.n_active_contacts = num_active_contacts();
+    h.n_free_blocks = num_free_blocks();
+    h.n_blocks = num_blocks();
+    return h;
   }
   /// Mean weight of the free blocks (the unbalanced-force ratio's reference).
   double mean_free_weight() const { return mean_weight_; }
@@ -417,9 +448,60 @@ private:
     return m;
   }
 
+  /// Shapes must be finite, plane-strain outlines counter-clockwise with one tag per edge, and
+  /// every tag -1 (untagged: the last material) or a material index. Messages are only built
+  /// for a bad shape (this runs over every vertex of large models).
+  void check_shapes() const {
+    const int nm = static_cast<int>(materials_.size());
+    for (std::size_t b = 0; b < shapes_.size(); ++b) {
+      auto where = [b](const std::string& what) {
+        return what + " (block " + std::to_string(b) + ")";
+      };
+      auto check_tag = [&](int tag) {
+        if (tag < -1 || tag >= nm)
+          detail::require(
+              false, "face tag", tag,
+              where("must be -1 (untagged) or a material index in [0, " + std::to_string(nm) + ")")
+                  .c_str());
+      };
+      if constexpr (D == 2) {
+        const auto& s = shapes_[b];
+        for (const auto& v : s.outline)
+          if (!v.allFinite())
+            detail::require(false, "block vertex (y, z)", v.transpose(),
+                            where("must be finite").c_str());
+        if (s.edge_tag.size() != s.outline.size())
+          detail::require(
+              false, "number of edge tags", s.edge_tag.size(),
+              where("must equal the number of vertices, " + std::to_string(s.outline.size()))
+                  .c_str());
+        // Clockwise outlines would turn every edge normal inward: no contact would be found.
+        const double a = geometry::signed_area(s.outline);
+        if (s.outline.size() < 3 || !(a > 0))
+          detail::require(false, "block outline signed area [m^2]", a,
+                          where("must be > 0: at least 3 vertices, counter-clockwise").c_str());
+        for (int t : s.edge_tag)
+          check_tag(t);
+      } else {
+        const auto& faces = shapes_[b].body.faces;
+        if (faces.size() < 4)
+          detail::require(false, "block face count", faces.size(),
+                          where("a polyhedron needs >= 4 faces").c_str());
+        for (const auto& f : faces) {
+          for (const auto& v : f.loop)
+            if (!v.allFinite())
+              detail::require(false, "block vertex (x, y, z)", v.transpose(),
+                              where("must be finite").c_str());
+          check_tag(f.tag);
+        }
+      }
+    }
+  }
+
   void init_blocks(double density) {
     const std::size_t n = shapes_.size();
     kin_.assign(n, kinematics{});
+    acc_.assign(n * (D + R), T(0));
     cst_.assign(n, constants{});
     origin_.assign(n * D, T(0));
     fixed_.assign(n, 0u);
@@ -431,8 +513,9 @@ private:
     min_dim_.resize(n);
     for (std::size_t b = 0; b < n; ++b) {
       const auto p = properties(shapes_[b]);
-      detail::require(p.measure > 0, "block measure (area or volume)", p.measure,
-                      "a block is degenerate");
+      if (!(std::isfinite(p.measure) && p.measure > 0))
+        detail::require(false, "block measure (area or volume)", p.measure,
+                        ("a block is degenerate (block " + std::to_string(b) + ")").c_str());
       measure_[b] = p.measure;
       real_mass_[b] = density * p.measure;
       for (int k = 0; k < NI; ++k)
@@ -591,6 +674,13 @@ private:
     active_contacts_.clear();
     for (int c = 0; c < num_contacts(); ++c)
       if (contact_active(c)) active_contacts_.push_back(c);
+    // The stepper sweeps blocks in index order and computes each contact at its earlier block;
+    // detection already orders contacts that way (by block pair), so this sort never moves any.
+    auto earlier = [this](int c) { return std::min(ci_[idx(c)], cj_[idx(c)]); };
+    if (!std::is_sorted(active_contacts_.begin(), active_contacts_.end(),
+                        [&](int a, int b) { return earlier(a) < earlier(b); }))
+      std::stable_sort(active_contacts_.begin(), active_contacts_.end(),
+                       [&](int a, int b) { return earlier(a) < earlier(b); });
     free_blocks_.clear();
     for (int b = 0; b < num_blocks(); ++b)
       if (active_[idx(b)] && !is_fixed(b)) free_blocks_.push_back(b);
@@ -607,6 +697,17 @@ private:
     for (int c : active_contacts_) {
       list_entry_[idx(fill[idx(ci_[idx(c)])]++)] = 2 * c;
       list_entry_[idx(fill[idx(cj_[idx(c)])]++)] = 2 * c + 1;
+    }
+    own_offset_.assign(n + 1, 0);
+    reach_.assign(n, 0);
+    for (int c : active_contacts_) {
+      const std::size_t e = idx(earlier(c));
+      ++own_offset_[e + 1];
+      reach_[e] = std::max(reach_[e], std::max(ci_[idx(c)], cj_[idx(c)]));
+    }
+    for (std::size_t b = 0; b < n; ++b) {
+      own_offset_[b + 1] += own_offset_[b];
+      reach_[b] = std::max({reach_[b], static_cast<std::int32_t>(b), b ? reach_[b - 1] : 0});
     }
     update_mean_weight();
   }
@@ -629,8 +730,10 @@ private:
   std::vector<T> fs_;
   std::vector<std::uint8_t> flags_;
   std::vector<T> out_f_, out_m_;
+  std::vector<T> acc_;
   // lists
   std::vector<std::int32_t> active_contacts_, free_blocks_, list_offset_, list_entry_;
+  std::vector<std::int32_t> own_offset_, reach_;
   double time_ = 0.0;
   long steps_ = 0;
 };

@@ -30,6 +30,11 @@ struct generation_options {
   double min_fraction = 0.05;
   /// Refuse models above this many blocks; 0 = as many as the available memory allows.
   std::size_t max_blocks = 0;
+
+  void validate() const {
+    detail::require(std::isfinite(min_fraction) && min_fraction >= 0 && min_fraction < 1,
+                    "generation_options.min_fraction", min_fraction, "must be in [0, 1)");
+  }
 };
 
 /// Generated blocks, their lattice cell indices and the joint sets that cut them (face tags index
@@ -59,13 +64,23 @@ inline double available_memory_bytes() {
   return 8.0 * 1024 * 1024 * 1024; // unknown: assume 8 GiB
 }
 
+/// A block count as an integer while it fits one (a cast of 1e30 to long long is undefined).
+inline std::string count_text(double n) {
+  std::ostringstream os;
+  if (n < 9e18)
+    os << static_cast<long long>(n);
+  else
+    os << n;
+  return os.str();
+}
+
 inline void check_block_budget(double estimate, std::size_t max_blocks, double bytes_each) {
   const double mem = available_memory_bytes();
   const double limit = max_blocks ? static_cast<double>(max_blocks) : 0.8 * mem / bytes_each;
   if (estimate > limit) {
     std::ostringstream os;
-    os << "fdem: the domain would hold about " << static_cast<long long>(estimate)
-       << " blocks, above the limit of " << static_cast<long long>(limit)
+    os << "fdem: the domain would hold about " << count_text(estimate)
+       << " blocks, above the limit of " << count_text(limit)
        << (max_blocks ? " (generation_options.max_blocks)" : " that fit in the available memory")
        << " (about " << estimate * bytes_each / (1024.0 * 1024 * 1024)
        << " GiB needed); use a larger spacing or a smaller domain";
@@ -114,6 +129,7 @@ inline rock_mass<space_3d> generate_3d(const std::vector<joint_set>& sets,
                                        const generation_options& opt = {}) {
   detail::validate_sets(sets);
   domain.validate();
+  opt.validate();
   detail::require(sets.size() == 3, "number of joint sets", sets.size(),
                   "3D generation needs exactly three joint sets");
   std::array<Eigen::Vector3d, 3> n{sets[0].normal(), sets[1].normal(), sets[2].normal()};
@@ -183,6 +199,7 @@ inline rock_mass<plane_strain> generate_plane_strain(const std::vector<joint_set
                                                      const generation_options& opt = {}) {
   detail::validate_sets(sets);
   domain.validate();
+  opt.validate();
   std::vector<std::size_t> in_plane;
   for (std::size_t k = 0; k < sets.size(); ++k) {
     const double nx = sets[k].normal().x();

@@ -54,6 +54,31 @@ struct slope_geometry {
   }
   /// The paper's Fig. 2 slope at angle alpha: Y_L 70 m, run 50 m (d = 20 m), base 10 m, X_L 50 m.
   static slope_geometry paper_fig2(double alpha) { return {alpha, 70.0, 50.0, 10.0, 50.0}; }
+  /// A slope at `alpha` tall enough that the plane at `theta` through the foot of a cut `depth`
+  /// deep exits on the natural face (Sect. 4.5's case 1, a triangular wedge, as Eq. 9 assumes):
+  /// the exit lies D tan theta / (tan theta - tan alpha) above the toe; the slope height is that
+  /// times `margin`, rounded up to a multiple of `round`, with a plateau `plateau` wide behind
+  /// the crest (the plane reaches the crest level before the back boundary).
+  static slope_geometry holding_triangle(double alpha, double theta, double depth,
+                                         double margin = 1.15, double plateau = 10.0,
+                                         double base = 10.0, double length_x = 50.0,
+                                         double round = 10.0) {
+    detail::require(std::isfinite(alpha) && alpha > 0 && alpha < deg(90), "slope alpha [rad]",
+                    alpha, "must be in (0, pi/2)");
+    detail::require(std::isfinite(theta) && theta > alpha && theta < deg(90), "slope theta [rad]",
+                    theta, "must be in (alpha, pi/2): a flatter plane cuts off no triangle");
+    detail::require_positive("wedge depth [m]", depth);
+    detail::require(std::isfinite(margin) && margin >= 1, "wedge height margin", margin,
+                    "must be >= 1");
+    detail::require_non_negative("plateau width [m]", plateau);
+    detail::require_positive("height rounding [m]", round);
+    const double ta = std::tan(alpha), tt = std::tan(theta);
+    const double height = round * std::ceil(margin * depth * tt / (tt - ta) / round - 1e-9);
+    const double run = height / ta;
+    const slope_geometry g{alpha, run + plateau, run, base, length_x};
+    g.validate();
+    return g;
+  }
   /// The LEM's view of the part above the toe level (Fig. 10, z_toe = 0).
   lem::plateau_slope lem_slope() const { return {alpha, height(), width, plateau()}; }
 };
@@ -80,6 +105,13 @@ struct slope_scene {
                     theta, "must be in (0, pi/2)");
     detail::require_positive("slope unit weight [N/m^3]", unit_weight);
     detail::require_positive("slope gravity [m/s^2]", gravity);
+    for (std::size_t k = 0; k < 3; ++k) {
+      detail::require_positive("slope spacing [m]", spacing[k]);
+      // NaN is the default (a plane through the toe); an infinite offset is never meant.
+      detail::require(!std::isinf(offsets[k]), "slope offset [m]", offsets[k],
+                      "must be finite (or NaN: a plane through the toe)");
+      materials[k].validate();
+    }
   }
 
   /// The three joint sets in the MODEL.md frame: psi 270 deg / theta, 90 deg / 90 deg - theta,
@@ -127,10 +159,42 @@ template <class Space> rock_mass<Space> generate_scene(const slope_scene& s) {
     return generate_3d(s.joint_sets(), s.domain(), opt);
 }
 
+/// Whether a whole lattice cell (every face a joint face) has a neighbour cell below the bottom
+/// (z < 0) or behind the back boundary (y > width). Such a neighbour was dropped by the domain,
+/// so the cell rests on the boundary even when it does not touch it: keep-by-centroid leaves a
+/// jagged bottom row where a column's lowest cell can hang up to a cell height above z = 0 with
+/// nothing under it. The neighbour across a face of a parallelogram / parallelepiped centred at
+/// c is centred at c + 2 (face centre - c).
+inline bool rests_on_support(const block_shape<plane_strain>& s, const Eigen::Vector2d& c,
+                             double width, double tol) {
+  for (int t : s.edge_tag)
+    if (t < 0) return false; // a clipped or free edge: not a whole cell
+  for (std::size_t i = 0, n = s.outline.size(); i < n; ++i) {
+    const Eigen::Vector2d nb = s.outline[i] + s.outline[(i + 1) % n] - c;
+    if (nb.y() < -tol || nb.x() > width + tol) return true;
+  }
+  return false;
+}
+inline bool rests_on_support(const block_shape<space_3d>& s, const Eigen::Vector3d& c, double width,
+                             double tol) {
+  for (const auto& f : s.body.faces)
+    if (f.tag < 0) return false;
+  for (const auto& f : s.body.faces) {
+    Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+    for (const auto& v : f.loop)
+      centre += v;
+    const Eigen::Vector3d nb = 2.0 * centre / static_cast<double>(f.loop.size()) - c;
+    if (nb.z() < -tol || nb.y() > width + tol) return true;
+  }
+  return false;
+}
+
 } // namespace detail
 
 /// Builds the scene's model in `Space` with boundary conditions: blocks touching the bottom or
-/// the back boundary are fixed; in 3D, blocks touching x = 0 or x = X_L are rollers (u_x = 0).
+/// the back boundary, or resting on it (a whole cell whose neighbour cell across a face lies
+/// below z = 0 or behind y = Y_L), are fixed; in 3D, blocks touching x = 0 or x = X_L are
+/// rollers (u_x = 0).
 template <class Space, class T = double, class Rule = corner_rule>
 slope_model<Space, T> make_slope_model(const slope_scene& scene, const Rule& rule = Rule{}) {
   scene.validate();
@@ -150,7 +214,8 @@ slope_model<Space, T> make_slope_model(const slope_scene& scene, const Rule& rul
     const auto c = m.centroid(b);
     constexpr int iy = Space::dim == 2 ? 0 : 1, iz = Space::dim == 2 ? 1 : 2;
     sm.section_centroid.emplace_back(c(iy), c(iz));
-    if (bb.lo(iz) <= tol || bb.hi(iy) >= g.width - tol) {
+    if (bb.lo(iz) <= tol || bb.hi(iy) >= g.width - tol ||
+        detail::rests_on_support(m.shape(b), c, g.width, tol)) {
       fixed.push_back(b);
       continue;
     }

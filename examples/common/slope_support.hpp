@@ -1,0 +1,377 @@
+// Shared plumbing of the slope examples (Figs. 3-6, 13, Table 1): example-specific options, the
+// paper's scenes with the DEM settings every example uses, the critical depth with the rigid-body
+// check of the mass that moved, block outlines and lump points as gnuplot data, section plots and
+// Markdown tables. Not part of the library.
+#pragma once
+
+#include "example_support.hpp"
+
+#include "fdem/excavation/staged.hpp"
+#include "fdem/integrate/density_scaling.hpp"
+#include "fdem/lem/polygon_wedge.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <iostream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace example {
+
+// ---- options ------------------------------------------------------------------------------------
+
+/// An example-specific `--name value` option: its help line and where its text goes.
+struct extra_option {
+  std::string name; ///< "--tensile"
+  std::string help; ///< "MPa, tensile strength of the joints (default 0.6)"
+  std::string* value;
+};
+
+/// example::parse plus `extra` options (taken out of argv first); --help lists both.
+inline options parse_with(int argc, char** argv, const std::string& name,
+                          const std::vector<extra_option>& extra) {
+  std::vector<char*> rest{argv[0]};
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--help" || a == "-h") {
+      std::cout << "usage: " << name << " [--out DIR] [--quick] [--threads N]";
+      for (const auto& e : extra)
+        std::cout << " [" << e.name << " X]";
+      std::cout << "\n";
+      for (const auto& e : extra)
+        std::cout << "  " << e.name << ": " << e.help << "\n";
+      std::exit(0);
+    }
+    bool taken = false;
+    for (const auto& e : extra)
+      if (a == e.name) {
+        if (i + 1 >= argc) throw std::invalid_argument(name + ": " + a + " needs a value");
+        *e.value = argv[++i];
+        taken = true;
+      }
+    if (!taken) rest.push_back(argv[i]);
+  }
+  return parse(static_cast<int>(rest.size()), rest.data(), name);
+}
+
+/// A number option's value (its text), naming the option when it is not a number.
+inline double number(const std::string& option, const std::string& text) {
+  std::size_t used = 0;
+  double v = NAN;
+  try {
+    v = std::stod(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used != text.size() || !std::isfinite(v))
+    throw std::invalid_argument(option + " = '" + text + "' is not a number");
+  return v;
+}
+
+// ---- scenes and DEM settings --------------------------------------------------------------------
+
+constexpr double unit_weight = 26.46e3; ///< gamma [N/m^3], Sect. 4.1
+
+/// The paper's joint (Sect. 4.1: phi 30 deg, sigma_t 0.6 MPa; MODEL.md stiffnesses) with the
+/// given cohesion [MPa], friction angle [deg] and tensile strength [MPa].
+inline fdem::joint_material joint(double c_mpa, double phi_deg = 30, double sigma_t_mpa = 0.6) {
+  fdem::joint_material j = fdem::paper_joint();
+  j.cohesion = c_mpa * 1e6;
+  j.friction_angle = fdem::deg(phi_deg);
+  j.tensile_strength = sigma_t_mpa * 1e6;
+  return j;
+}
+
+/// The LEM strength of a joint.
+inline fdem::lem::joint_strength strength(const fdem::joint_material& j) {
+  return {j.cohesion, j.friction_angle};
+}
+
+/// How the slope examples build their models: boundary cells clipped to the section (smooth
+/// natural face, crest and bottom: the sliding plane meets the face where the LEM's does), the
+/// clipped slivers density-scaled to the median block's time step.
+struct dem_settings {
+  bool clip = true;
+  bool density_scaling = true;
+  double step = 4.0;       ///< coarse depth step of the critical-depth search [m]
+  double resolution = 1.0; ///< final bracket width [m]
+  /// Refine by marching at the resolution from `march_back` coarse stages before the last
+  /// stable one (finds the failure windows a coarse step jumps over; see docs/REPRODUCTION.md),
+  /// or bisect. Three stages back (12 m) the slope is still elastic, so the march retraces the
+  /// progressive excavation's path where slip begins.
+  bool march = true;
+  int march_back = 3;
+  double spacing = 2.0; ///< joint spacing of every set [m] (the paper's 2 m)
+  /// Shift of the set-1 planes normal to themselves, as a fraction of the spacing, from the
+  /// default position (a plane through the toe): where the planes cross the cut's floor.
+  double set1_shift = 0.0;
+};
+
+/// A slope at joint inclination theta [deg] whose first `joint_sets` sets (in the order of
+/// Sect. 3.1) are `j` and the others the paper's intact rock.
+inline fdem::slope_scene scene(const fdem::slope_geometry& g, double theta_deg,
+                               const fdem::joint_material& j, int joint_sets,
+                               const dem_settings& d = {}) {
+  fdem::slope_scene s;
+  s.geometry = g;
+  s.theta = fdem::deg(theta_deg);
+  for (int k = 0; k < 3; ++k)
+    s.materials[static_cast<std::size_t>(k)] = k < joint_sets ? j : fdem::paper_intact_rock();
+  s.unit_weight = unit_weight;
+  s.clip = d.clip;
+  s.spacing = {d.spacing, d.spacing, d.spacing};
+  if (d.set1_shift != 0) s.offsets[0] = s.joint_sets()[0].offset + d.set1_shift * d.spacing;
+  return s;
+}
+
+using stepper = fdem::dynamic_relaxation<fdem::mohr_coulomb_law, fdem::local_damping>;
+
+/// The model of a scene in Space with the settings' density scaling; `relax.time_step` is set to
+/// the step the scaling was made for.
+template <class Space = fdem::plane_strain>
+fdem::slope_model<Space> build(const fdem::slope_scene& s, const dem_settings& d,
+                               fdem::relax_options& relax) {
+  auto sm = fdem::make_slope_model<Space>(s);
+  if (d.density_scaling) relax.time_step = fdem::scale_density_to_quantile(sm.model);
+  return sm;
+}
+
+/// The Sect. 4.1 monitoring point (x0, y0, z0) = (24.5, 47.5, 46.3) m.
+inline Eigen::Vector3d monitor_point() { return {24.5, 47.5, 46.3}; }
+
+/// The Sect. 4.1 case (Figs. 3-6): the Fig. 2 slope at alpha 45 deg, theta 65 deg, set 1 the
+/// paper's joint (phi 30 deg, sigma_t 0.6 MPa) with cohesion `c_mpa`, sets 2 and 3 intact rock.
+inline fdem::slope_scene sect41_scene(const dem_settings& d = {}, double c_mpa = 0.13) {
+  return scene(fdem::slope_geometry::paper_fig2(fdem::deg(45)), 65, joint(c_mpa), 1, d);
+}
+
+/// Runs a plan stage by stage like fdem::run_plan (depth 0 first: the unexcavated slope under
+/// gravity), never stopping at a failure, and calls `after(record, model)` after each stage.
+template <class Space, class T, class After>
+std::vector<fdem::stage_record>
+run_stages(fdem::slope_model<Space, T>& sm, const fdem::excavation_plan& plan,
+           const fdem::relax_options& relax, int monitor, After&& after) {
+  stepper st;
+  std::vector<fdem::stage_record> out;
+  out.push_back(fdem::run_stage(sm, st, 0.0, fdem::cut{-1e300, 1e300}, relax, monitor));
+  after(out.back(), sm.model);
+  for (const auto& stage : plan) {
+    out.push_back(fdem::run_stage(sm, st, stage.depth, stage.region, relax, monitor));
+    after(out.back(), sm.model);
+  }
+  return out;
+}
+
+// ---- the mass that moved ------------------------------------------------------------------------
+
+/// The blocks a failed stage moved, seen as one rigid body on its boundary with the rest: its
+/// weight, the length (area per metre) of that boundary by joint set, and the LEM factor of
+/// safety of sliding on set 1 at theta with no strength on the other sets' boundary (broken or
+/// opening). F < 1 says the DEM failed a mass that a rigid-block LEM also fails.
+struct moving_mass {
+  int blocks = 0;
+  double weight = 0;            ///< [N/m]
+  std::vector<double> boundary; ///< per joint set [m]
+  double fos_sliding_on_set1 = NAN;
+};
+
+template <class Space, class T>
+moving_mass moving_mass_of(const fdem::slope_model<Space, T>& sm,
+                           const fdem::critical_depth_result& r, const fdem::cut& failed_region) {
+  moving_mass mm;
+  const auto& m = sm.model;
+  mm.boundary.assign(m.materials().size(), 0.0);
+  if (r.failure.moving_blocks.empty()) return mm;
+  // The model holds the last stable state: the failed stage also removed failed_region's blocks.
+  std::vector<char> active(static_cast<std::size_t>(m.num_blocks())), moving(active.size());
+  for (int b = 0; b < m.num_blocks(); ++b)
+    active[static_cast<std::size_t>(b)] =
+        m.is_active(b) && !failed_region.contains(sm.section_centroid[static_cast<std::size_t>(b)]);
+  for (int b : r.failure.moving_blocks) {
+    moving[static_cast<std::size_t>(b)] = 1;
+    ++mm.blocks;
+    mm.weight += m.real_mass(b) * sm.scene.gravity;
+  }
+  if constexpr (Space::dim == 3) mm.weight /= sm.scene.geometry.length_x; // per metre
+  for (int c = 0; c < m.num_contacts(); ++c) {
+    const auto i = static_cast<std::size_t>(m.contact_block_i(c));
+    const auto j = static_cast<std::size_t>(m.contact_block_j(c));
+    if (!active[i] || !active[j] || moving[i] == moving[j]) continue;
+    double a = 0;
+    for (int k = 0; k < Space::points; ++k)
+      a += m.point_area(c, k);
+    if constexpr (Space::dim == 3) a /= sm.scene.geometry.length_x;
+    mm.boundary[static_cast<std::size_t>(m.contact_material(c))] += a;
+  }
+  const auto& j = sm.scene.materials[0];
+  const double th = sm.scene.theta;
+  mm.fos_sliding_on_set1 =
+      (j.cohesion * mm.boundary[0] + mm.weight * std::cos(th) * std::tan(j.friction_angle)) /
+      (mm.weight * std::sin(th));
+  return mm;
+}
+
+// ---- one critical depth -------------------------------------------------------------------------
+
+/// A critical depth with what it cost and the mass that moved when the bracket closed.
+struct dem_depth {
+  fdem::critical_depth_result result;
+  int blocks = 0;
+  double build_seconds = 0;
+  moving_mass moved;
+  double ds() const { return result.found ? result.depth : NAN; } ///< NaN: nothing failed
+};
+
+/// The critical depth of a scene in plane strain with the settings and `procedure`, searched up
+/// to `max_depth` (0 = as deep as the procedure goes).
+inline dem_depth
+critical_depth(const fdem::slope_scene& s, const dem_settings& d,
+               const fdem::excavation_procedure& procedure = fdem::excavation_procedure::vertical(),
+               double max_depth = 0.0) {
+  const stopwatch clock;
+  fdem::critical_depth_options o;
+  o.procedure = procedure;
+  o.step = d.step;
+  o.resolution = d.resolution;
+  o.max_depth = max_depth;
+  o.refine = d.march ? fdem::critical_depth_options::march : fdem::critical_depth_options::bisect;
+  o.march_back = d.march_back;
+  auto sm = build(s, d, o.relax);
+  dem_depth out;
+  out.blocks = sm.model.num_blocks();
+  out.build_seconds = clock.seconds();
+  stepper st;
+  out.result = fdem::find_critical_depth(sm, st, o);
+  if (out.result.found && out.result.failed_depth > 0)
+    out.moved = moving_mass_of(sm, out.result, procedure.at(s.geometry, out.result.failed_depth));
+  return out;
+}
+
+// ---- gnuplot data and plots ---------------------------------------------------------------------
+
+/// Block outlines in the cross-section (y, z) as gnuplot data (comma-separated, like the CSVs):
+/// one closed polygon per block whose `value(b)` is finite, that value as the third column,
+/// blank lines between blocks.
+template <class Space, class T>
+std::string outlines(const fdem::model<Space, T>& m, const std::function<double(int)>& value) {
+  static_assert(Space::dim == 2, "outlines: plane-strain models");
+  std::ostringstream os;
+  os.precision(8);
+  for (int b = 0; b < m.num_blocks(); ++b) {
+    const double v = value(b);
+    if (!std::isfinite(v)) continue;
+    const auto& o = m.shape(b).outline;
+    for (std::size_t i = 0; i <= o.size(); ++i)
+      os << o[i % o.size()].x() << "," << o[i % o.size()].y() << "," << v << "\n";
+    os << "\n";
+  }
+  return os.str();
+}
+
+/// The outlines of the active blocks (value 0).
+template <class Space, class T> std::string active_outlines(const fdem::model<Space, T>& m) {
+  return outlines(m, [&](int b) { return m.is_active(b) ? 0.0 : NAN; });
+}
+
+/// Every lump point of the active contacts: y, z and 1 if it is at the Coulomb limit (a slip
+/// point of Figs. 4 and 6), else 0.
+template <class Space, class T> csv slip_points(const fdem::model<Space, T>& m) {
+  static_assert(Space::dim == 2, "slip_points: plane-strain models");
+  csv out("y_m,z_m,slipping");
+  for (int c : m.active_contacts())
+    for (int k = 0; k < Space::points; ++k) {
+      const auto p = m.point_position(c, k);
+      out.row(p.x(), p.y(), (m.point_flags(c, k) & fdem::point_slipping) ? 1 : 0);
+    }
+  return out;
+}
+
+/// The start of a gnuplot script for a PNG of the cross-section (equal axes).
+inline std::string section_preamble(const std::string& png, const std::string& title,
+                                    const fdem::slope_geometry& g, int width_px = 1000) {
+  std::ostringstream os;
+  const double h = g.top() + 4, w = g.width + 4;
+  const int height_px = static_cast<int>(std::max(400.0, width_px * h / w * 0.95));
+  os << "set terminal pngcairo size " << width_px << "," << height_px << " font ',10'\n"
+     << "set output '" << png << "'\n"
+     << "set title \"" << title << "\"\n"
+     << "set size ratio -1\nset xrange [-2:" << w << "]\nset yrange [-2:" << h << "]\n"
+     << "set xlabel 'y (m)'\nset ylabel 'z (m)'\nset key top left opaque\n"
+     << "set datafile separator ','\n";
+  return os.str();
+}
+
+/// Writes `<base>.csv` (the slip points of the model's current state), `<base>_blocks.dat`
+/// (active block outlines) and `<base>.png` (slip points over the outlines) with `title`.
+template <class Space, class T>
+void slip_plot(const fdem::model<Space, T>& m, const fdem::slope_geometry& g,
+               const std::string& base, const std::string& title) {
+  slip_points(m).write(base + ".csv");
+  fdem::io::write_file_atomic(base + "_blocks.dat", active_outlines(m));
+  std::ostringstream gp;
+  gp << section_preamble(base + ".png", title, g) << "plot '" << base
+     << "_blocks.dat' using 1:2 with lines lw 0.5 lc rgb 'gray70' title 'blocks', '" << base
+     << ".csv' skip 1 using 1:($3 > 0 ? 1/0 : $2) with points pt 7 ps 0.3 lc rgb 'gray45' "
+     << "title 'lump points', '' skip 1 using 1:($3 > 0 ? $2 : 1/0) with points pt 7 ps 0.8 "
+     << "lc rgb 'red' title 'slip points'\n";
+  gnuplot(base + ".gp", gp.str());
+}
+
+// ---- tables -------------------------------------------------------------------------------------
+
+/// A table printed as Markdown (readable as text and when pasted into a page).
+struct text_table {
+  std::vector<std::string> head;
+  std::vector<std::vector<std::string>> rows;
+  void add(std::vector<std::string> r) { rows.push_back(std::move(r)); }
+  void print(std::ostream& os = std::cout) const {
+    std::vector<std::size_t> w(head.size(), 3);
+    for (std::size_t i = 0; i < head.size(); ++i)
+      w[i] = std::max(w[i], head[i].size());
+    for (const auto& r : rows)
+      for (std::size_t i = 0; i < r.size() && i < w.size(); ++i)
+        w[i] = std::max(w[i], r[i].size());
+    auto line = [&](const std::vector<std::string>& r) {
+      os << "|";
+      for (std::size_t i = 0; i < w.size(); ++i) {
+        const std::string c = i < r.size() ? r[i] : "";
+        os << " " << c << std::string(w[i] - c.size(), ' ') << " |";
+      }
+      os << "\n";
+    };
+    line(head);
+    os << "|";
+    for (std::size_t i = 0; i < w.size(); ++i)
+      os << std::string(w[i] + 2, '-') << "|";
+    os << "\n";
+    for (const auto& r : rows)
+      line(r);
+  }
+};
+
+/// A number with fixed decimals; NaN prints as `none`.
+inline std::string fixed(double v, int decimals = 1) {
+  if (!std::isfinite(v)) return "none";
+  std::ostringstream os;
+  os.setf(std::ios::fixed);
+  os.precision(decimals);
+  os << v;
+  return os.str();
+}
+
+/// "+1.2 %" of a value against a reference; "-" when either is missing.
+inline std::string percent(double v, double reference) {
+  if (!std::isfinite(v) || !std::isfinite(reference) || reference == 0) return "-";
+  std::ostringstream os;
+  os.setf(std::ios::fixed | std::ios::showpos);
+  os.precision(1);
+  os << 100.0 * (v / reference - 1.0) << " %";
+  return os.str();
+}
+
+/// Sets the OpenMP thread count from --threads (0 = leave the default).
+inline void apply_threads(const options& o) { fdem::parallel::set_threads(o.threads); }
+
+} // namespace example

@@ -1,0 +1,228 @@
+// Shared plumbing of the parameter-study examples (Figs. 7-12): sweep options on top of the
+// example options, the jointed-slope scene of a point, its DEM critical depth as a sweep row,
+// the resumable sweep run, least-squares lines and CSV reading. Not part of the library.
+#pragma once
+
+#include "example_support.hpp"
+
+#include "fdem/excavation/staged.hpp"
+#include "fdem/sweep/sweep.hpp"
+#include "fdem/version.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <functional>
+#include <iostream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace example {
+
+/// The example options plus the sweep's: `--parallel auto|across|inside`, `--fresh`,
+/// `--resolution R` and `--step S` (depth search [m]), `--spacing S` (block size [m]).
+struct sweep_cli {
+  options base;
+  fdem::sweep::parallelism mode = fdem::sweep::parallelism::automatic;
+  bool fresh = false;
+  double step = 4.0;       ///< coarse depth step of the critical-depth search [m]
+  double resolution = 1.0; ///< width of the final [stable, failed] bracket [m]
+  double spacing = 2.0;    ///< joint spacing of every set [m] (the paper's 2 m)
+
+  /// The settings that change a row: a CSV written under other ones is not resumed.
+  std::string signature() const {
+    std::ostringstream os;
+    os << "fdem " << fdem::version() << "; step " << step << " m; resolution " << resolution
+       << " m; spacing " << spacing << " m";
+    return os.str();
+  }
+};
+
+inline sweep_cli parse_sweep_cli(int argc, char** argv, const std::string& name) {
+  sweep_cli c;
+  std::vector<char*> rest{argv[0]};
+  bool step_set = false, resolution_set = false;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= argc) throw std::invalid_argument(name + ": " + a + " needs a value");
+      return argv[++i];
+    };
+    if (a == "--parallel")
+      c.mode = fdem::sweep::parse_parallelism(value());
+    else if (a == "--fresh")
+      c.fresh = true;
+    else if (a == "--resolution")
+      c.resolution = std::stod(value()), resolution_set = true;
+    else if (a == "--step")
+      c.step = std::stod(value()), step_set = true;
+    else if (a == "--spacing")
+      c.spacing = std::stod(value());
+    else if (a == "--help" || a == "-h") {
+      std::cout << "usage: " << name
+                << " [--out DIR] [--quick] [--threads N] [--parallel auto|across|inside]"
+                   " [--fresh] [--step M] [--resolution M] [--spacing M]\n"
+                   "  reruns resume from DIR/"
+                << name << "_points.csv; --fresh starts over\n";
+      std::exit(0);
+    } else
+      rest.push_back(argv[i]);
+  }
+  c.base = parse(static_cast<int>(rest.size()), rest.data(), name);
+  if (c.base.quick) {
+    if (!step_set) c.step = 8.0;
+    if (!resolution_set) c.resolution = 2.0;
+  }
+  return c;
+}
+
+/// A slope whose first `joint_sets` sets (1, 2 or 3, in the order of Sect. 3.1) are joints of
+/// strength (c, phi) with the paper's joint stiffness and tensile strength; the others intact.
+inline fdem::slope_scene jointed_scene(const fdem::slope_geometry& g, double theta_deg,
+                                       double cohesion_mpa, double phi_deg, int joint_sets,
+                                       double spacing) {
+  fdem::slope_scene s;
+  s.geometry = g;
+  s.theta = fdem::deg(theta_deg);
+  s.spacing = {spacing, spacing, spacing};
+  fdem::joint_material j = fdem::paper_joint();
+  j.cohesion = cohesion_mpa * 1e6;
+  j.friction_angle = fdem::deg(phi_deg);
+  for (int k = 0; k < 3; ++k)
+    s.materials[static_cast<std::size_t>(k)] = k < joint_sets ? j : fdem::paper_intact_rock();
+  return s;
+}
+
+/// The plateau slope of Figs. 10-12 (the paper gives no dimensions): alpha 45 deg, a natural
+/// slope 60 m high (run 60 m), a 30 m plateau (Y_L = 90 m), 10 m of base under the toe for the
+/// DEM (the LEM of Eqs. 11-13 takes the toe level as z = 0; the base changes no wedge). The
+/// Fig. 2 slope (50 m high) never reaches F = 1 at c 0.2 MPa; 60 m puts the LEM minimum at 58 deg.
+inline fdem::slope_geometry plateau_geometry() { return {fdem::deg(45), 90.0, 60.0, 10.0, 50.0}; }
+
+/// Result columns of dem_row.
+inline std::vector<std::string> dem_columns() {
+  return {"ds_dem_m", "failed_dem_m", "deepest_stable_m", "stages", "steps"};
+}
+
+/// The DEM critical depth of `s` in plane strain (the scene is uniform along x), vertical
+/// column excavation: Ds and the first failed depth (NaN when nothing fails up to the crest),
+/// the deepest stable depth, stages and time steps. Ds = 0 when the slope fails unexcavated.
+inline std::vector<double> dem_row(const fdem::slope_scene& s, const sweep_cli& c) {
+  auto sm = fdem::make_slope_model<fdem::plane_strain>(s);
+  fdem::dynamic_relaxation<fdem::mohr_coulomb_law, fdem::local_damping> st;
+  fdem::critical_depth_options o;
+  o.step = c.step;
+  o.resolution = c.resolution;
+  const auto r = fdem::find_critical_depth(sm, st, o);
+  return {r.found ? r.depth : NAN, r.found ? r.failed_depth : NAN, r.depth,
+          static_cast<double>(r.stages), static_cast<double>(r.steps)};
+}
+
+/// Runs (or resumes) the sweep `<out>/<name>_points.csv`, longest points first by `cost`; exits
+/// with status 1 when points are still missing (a point threw, or the run was stopped), so that
+/// nothing plots half a figure.
+inline fdem::sweep::sweep_result
+run_points(const sweep_cli& c, const std::string& name, std::vector<fdem::sweep::point> points,
+           std::vector<std::string> result_columns, const fdem::sweep::problem& f,
+           std::function<double(const fdem::sweep::point&)> cost = {}) {
+  fdem::sweep::sweep_spec spec{name, c.base.out + "/" + name + "_points.csv", std::move(points),
+                               std::move(result_columns)};
+  fdem::sweep::sweep_options o;
+  o.mode = c.mode;
+  o.threads = c.base.threads;
+  o.fresh = c.fresh;
+  o.signature = c.signature();
+  o.cost = std::move(cost);
+  auto r = fdem::sweep::run_sweep(spec, f, o);
+  if (!r.complete) {
+    for (const auto& e : r.errors)
+      std::cerr << name << ": " << e << "\n";
+    std::cerr << name << ": " << r.remaining << " point(s) without a result; rerun to resume\n";
+    std::exit(1);
+  }
+  std::cout << name << ": " << spec.points.size() << " points (" << r.resumed << " resumed, "
+            << r.computed << " computed "
+            << (r.mode == fdem::sweep::parallelism::across_points ? "across points"
+                                                                  : "inside each point")
+            << " on " << r.threads << " thread(s)) in "
+            << fdem::sweep::format_seconds(r.wall_seconds) << "\n";
+  return r;
+}
+
+/// y = intercept + slope x by least squares over the finite pairs, with R^2.
+struct line_fit {
+  double intercept = NAN, slope = NAN, r2 = NAN;
+  std::size_t n = 0;
+};
+
+inline line_fit fit_line(const std::vector<double>& x, const std::vector<double>& y) {
+  double sx = 0, sy = 0, sxx = 0, sxy = 0, syy = 0;
+  line_fit f;
+  for (std::size_t i = 0; i < x.size() && i < y.size(); ++i) {
+    if (!std::isfinite(x[i]) || !std::isfinite(y[i])) continue;
+    ++f.n;
+    sx += x[i], sy += y[i], sxx += x[i] * x[i], sxy += x[i] * y[i], syy += y[i] * y[i];
+  }
+  if (f.n < 2) return f;
+  const double n = static_cast<double>(f.n);
+  const double vx = sxx - sx * sx / n, vy = syy - sy * sy / n, cxy = sxy - sx * sy / n;
+  if (vx <= 0) return f;
+  f.slope = cxy / vx;
+  f.intercept = (sy - f.slope * sx) / n;
+  f.r2 = vy > 0 ? cxy * cxy / (vx * vy) : 1.0;
+  return f;
+}
+
+/// A table printed as Markdown (pipes), readable as text and when pasted into a page.
+struct table {
+  std::vector<std::string> head;
+  std::vector<std::vector<std::string>> rows;
+
+  void add(std::vector<std::string> row) { rows.push_back(std::move(row)); }
+  void print(std::ostream& os = std::cout) const {
+    std::vector<std::size_t> w(head.size(), 3);
+    for (std::size_t i = 0; i < head.size(); ++i)
+      w[i] = std::max(w[i], head[i].size());
+    for (const auto& r : rows)
+      for (std::size_t i = 0; i < r.size() && i < w.size(); ++i)
+        w[i] = std::max(w[i], r[i].size());
+    auto line = [&](const std::vector<std::string>& r) {
+      os << "|";
+      for (std::size_t i = 0; i < w.size(); ++i) {
+        const std::string c = i < r.size() ? r[i] : "";
+        os << " " << c << std::string(w[i] - c.size(), ' ') << " |";
+      }
+      os << "\n";
+    };
+    line(head);
+    os << "|";
+    for (std::size_t i = 0; i < w.size(); ++i)
+      os << std::string(w[i] + 2, '-') << "|";
+    os << "\n";
+    for (const auto& r : rows)
+      line(r);
+  }
+};
+
+/// A number for a table with `decimals` fixed decimals; NaN prints as "none".
+inline std::string cell_text(double v, int decimals = 1) {
+  if (!std::isfinite(v)) return "none";
+  std::ostringstream os;
+  os.setf(std::ios::fixed);
+  os.precision(decimals);
+  os << v;
+  return os.str();
+}
+
+/// "+12.3 %" of fdem against a reference, "-" when either is missing.
+inline std::string diff_text(double fdem, double reference) {
+  if (!std::isfinite(fdem) || !std::isfinite(reference) || reference == 0) return "-";
+  std::ostringstream os;
+  os.setf(std::ios::fixed | std::ios::showpos);
+  os.precision(1);
+  os << 100.0 * (fdem / reference - 1.0) << " %";
+  return os.str();
+}
+
+} // namespace example

@@ -1,0 +1,183 @@
+// 1 and 2 threads give bitwise identical results (docs/ARCHITECTURE.md, "Step anatomy and
+// determinism"): each contact's force is computed by one thread from block state only, and each
+// block sums its own contact list in a fixed order, so no sum depends on the partition. Checked
+// with == on every block's displacement, rotation and velocity and every lump point's shear
+// force and flags, for plane strain and 3D models of a few hundred blocks under Mohr-Coulomb with
+// local damping (and kinetic damping, whose energy sum runs on one thread), and on relax().
+#include "core_scenes.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <vector>
+
+using namespace core_scenes;
+
+namespace {
+
+fdem::joint_set set_of(double dip_direction, double dip, double spacing, double offset) {
+  fdem::joint_set s;
+  s.dip_direction = dip_direction;
+  s.dip = dip;
+  s.spacing = spacing;
+  s.offset = offset;
+  // Weak enough that points slip and break during the run (so the flags and the capped shear
+  // forces are exercised), c = 2 kPa, sigma_t = 1 kPa, phi = 28 deg.
+  s.material = joint(28 * pi / 180, 2e3, 1e3);
+  return s;
+}
+
+template <class Space> fdem::model<Space> jointed_slope() {
+  // Finer in plane strain, so that both models have a few hundred blocks.
+  const double s = Space::dim == 2 ? 0.6 : 1.0;
+  const std::vector<fdem::joint_set> sets{set_of(3 * pi / 2, 55 * pi / 180, 0.5 * s, 0.05),
+                                          set_of(pi / 2, 35 * pi / 180, 0.4 * s, 0.1),
+                                          set_of(0.0, pi / 2, 0.5, 0.0)};
+  const double lx = Space::dim == 2 ? 1.0 : 1.5;
+  const fdem::prism_domain dom{{{0, 0}, {7, 0}, {7, 4}, {4, 4}, {0, 0.6}}, lx};
+  fdem::generation_options opt;
+  opt.clip = true; // general convex blocks: trapezoids, triangles, pentagons among the patches
+  fdem::rock_mass<Space> rm;
+  if constexpr (Space::dim == 2)
+    rm = fdem::generate_plane_strain(sets, dom, opt);
+  else
+    rm = fdem::generate_3d(sets, dom, opt);
+  fdem::model<Space> m(rm, density);
+  for (int b = 0; b < m.num_blocks(); ++b) {
+    const auto c = m.centroid(b);
+    const double y = c(Space::dim - 2), z = c(Space::dim - 1);
+    if (z < 0.3 || y > 6.7)
+      m.fix(b);
+    else if constexpr (Space::dim == 3) {
+      const double x = c.x();
+      if (x < 0.3 || x > lx - 0.3) m.constrain(b, fdem::dof_plane_strain_rollers);
+    }
+  }
+  return m;
+}
+
+template <class Model> struct snapshot {
+  std::vector<double> u, th, v, fs;
+  std::vector<std::uint8_t> flags;
+};
+
+template <class Model> snapshot<Model> take(Model& m) {
+  snapshot<Model> s;
+  for (int b = 0; b < m.num_blocks(); ++b) {
+    for (int d = 0; d < Model::D; ++d) {
+      s.u.push_back(m.displacement(b)(d));
+      s.v.push_back(m.velocity(b)(d));
+    }
+    for (int r = 0; r < Model::R; ++r)
+      s.th.push_back(m.rotation(b)(r));
+  }
+  const auto h = m.hot_view();
+  const std::size_t points = static_cast<std::size_t>(m.num_contacts()) * Model::P;
+  s.fs.assign(h.fs, h.fs + points * Model::NS);
+  s.flags.assign(h.flags, h.flags + points);
+  return s;
+}
+
+// Runs a fresh model for n steps on `threads` threads.
+template <class Space, class Damping> snapshot<fdem::model<Space>> run(int threads, long n) {
+  auto m = jointed_slope<Space>();
+  const int saved = fdem::parallel::max_threads();
+  fdem::parallel::set_threads(threads);
+  fdem::dynamic_relaxation<fdem::mohr_coulomb_law, Damping> st;
+  st.do_steps(m, m.stable_time_step(0.8), n);
+  fdem::parallel::set_threads(saved);
+  return take(m);
+}
+
+template <class Space, class Damping> void check_bitwise(long n) {
+  const auto one = run<Space, Damping>(1, n);
+  const auto two = run<Space, Damping>(2, n);
+  const auto m = jointed_slope<Space>();
+  INFO(Space::name << ", " << Damping::name << " damping: " << m.num_blocks() << " blocks, "
+                   << m.num_contacts() << " contacts, " << n << " steps");
+  REQUIRE(m.num_blocks() >= 300);
+  // Something happened: blocks moved and some lump points left the elastic range.
+  double umax = 0;
+  for (double x : one.u)
+    umax = std::max(umax, std::abs(x));
+  CHECK(umax > 1e-6);
+  std::size_t inelastic = 0;
+  for (auto f : one.flags)
+    inelastic += f != 0 ? 1 : 0;
+  CHECK(inelastic > 0);
+  // Bitwise: == on doubles, element by element (a vector == compares every element with ==).
+  CHECK(one.u == two.u);
+  CHECK(one.th == two.th);
+  CHECK(one.v == two.v);
+  CHECK(one.fs == two.fs);
+  CHECK(one.flags == two.flags);
+}
+
+} // namespace
+
+#ifdef _OPENMP
+TEST_CASE("1 and 2 threads: bitwise identical steps", "[determinism]") {
+  // 300 steps: long enough for slip and tension breaks to spread from the face (a few hundred
+  // steps of a stress wave across ~15 blocks), short enough for a loaded 2-core machine.
+  SECTION("plane strain, local damping") {
+    check_bitwise<fdem::plane_strain, fdem::local_damping>(300);
+  }
+  SECTION("3D, local damping") { check_bitwise<fdem::space_3d, fdem::local_damping>(300); }
+  SECTION("plane strain, kinetic damping") {
+    check_bitwise<fdem::plane_strain, fdem::kinetic_damping>(300);
+  }
+  SECTION("3D, kinetic damping") { check_bitwise<fdem::space_3d, fdem::kinetic_damping>(300); }
+}
+
+TEST_CASE("1 and 2 threads: the same relax() result", "[determinism]") {
+  auto run_relax = [](int threads) {
+    auto m = jointed_slope<fdem::plane_strain>();
+    const int saved = fdem::parallel::max_threads();
+    fdem::parallel::set_threads(threads);
+    fdem::dynamic_relaxation<fdem::mohr_coulomb_law, fdem::local_damping> st;
+    fdem::relax_options opt;
+    opt.max_steps = 2000;
+    const auto r = fdem::relax(st, m, opt);
+    fdem::parallel::set_threads(saved);
+    return std::make_pair(r, take(m));
+  };
+  const auto [r1, s1] = run_relax(1);
+  const auto [r2, s2] = run_relax(2);
+  CHECK(r1.verdict == r2.verdict);
+  CHECK(r1.steps == r2.steps);
+  CHECK(r1.ratio == r2.ratio);
+  CHECK(r1.kinetic_energy == r2.kinetic_energy);
+  CHECK(r1.moving_blocks == r2.moving_blocks);
+  CHECK(r1.slipping_points.size() == r2.slipping_points.size());
+  CHECK(s1.u == s2.u);
+  CHECK(s1.flags == s2.flags);
+}
+#endif
+
+TEST_CASE("save() / restore() reruns a stage bitwise", "[determinism]") {
+  // A stage rerun from its saved start retraces the first run exactly: the saved state is all
+  // a step reads (kinematics, shear forces, flags, active and fixed sets).
+  const serial_threads serial;
+  auto m = jointed_slope<fdem::plane_strain>();
+  fdem::dynamic_relaxation<fdem::mohr_coulomb_law, fdem::local_damping> st;
+  const double dt = m.stable_time_step(0.8);
+  st.do_steps(m, dt, 200);
+  const auto start = m.save();
+  st.do_steps(m, dt, 300);
+  const auto first = take(m);
+  m.restore(start);
+  st.do_steps(m, dt, 300);
+  const auto second = take(m);
+  CHECK(first.u == second.u);
+  CHECK(first.th == second.th);
+  CHECK(first.v == second.v);
+  CHECK(first.fs == second.fs);
+  CHECK(first.flags == second.flags);
+}
+
+#ifndef _OPENMP
+TEST_CASE("1 and 2 threads: bitwise identical steps", "[determinism]") {
+  WARN("built without OpenMP: every run is serial, nothing to compare");
+  SUCCEED();
+}
+#endif
