@@ -16,5 +16,11 @@ endfunction()
 function(fdem_target_native target)
   if(FDEM_NATIVE AND CMAKE_CXX_COMPILER_ID MATCHES "^(GNU|Clang|AppleClang)$")
     target_compile_options(${target} PRIVATE -march=native)
+    # GCC 12's own AVX-512 intrinsics (the _mm512_undefined_* placeholders in avx512fintrin.h,
+    # reached through Eigen) trip -Wmaybe-uninitialized on AVX-512 machines, which -Werror turns
+    # into a failed build: a known false positive of GCC >= 12, not a bug of ours.
+    if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_GREATER_EQUAL 12)
+      target_compile_options(${target} PRIVATE -Wno-maybe-uninitialized)
+    endif()
   endif()
 endfunction()

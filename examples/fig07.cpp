@@ -34,8 +34,8 @@ int main(int argc, char** argv) try {
       cli, "fig07", sweep::grid({{"alpha_deg", alphas}}), example::dem_columns(),
       [&](const sweep::point& p, const sweep::point_context&) {
         const auto g = slope_geometry::paper_fig2(deg(p.get("alpha_deg")));
-        return example::dem_row(
-            example::jointed_scene(g, theta_deg, cohesion_mpa, phi_deg, 2, cli.spacing), cli);
+        return example::dem_row(example::sweep_scene(g, theta_deg, cohesion_mpa, phi_deg, 2, cli),
+                                cli);
       },
       [](const sweep::point& p) { return std::tan(deg(p.get("alpha_deg"))); }); // ~ blocks
 

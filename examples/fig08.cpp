@@ -39,9 +39,9 @@ int main(int argc, char** argv) try {
       cli, "fig08", pts, example::dem_columns(),
       [&](const sweep::point& p, const sweep::point_context&) {
         const auto g = slope_geometry::paper_fig2(deg(alpha_deg));
-        return example::dem_row(example::jointed_scene(g, p.get("theta_deg"), p.get("cohesion_mpa"),
-                                                       phi_deg, 2, cli.spacing),
-                                cli);
+        return example::dem_row(
+            example::sweep_scene(g, p.get("theta_deg"), p.get("cohesion_mpa"), phi_deg, 2, cli),
+            cli);
       },
       [](const sweep::point& p) { return p.get("cohesion_mpa"); }); // deeper cuts, more stages
 

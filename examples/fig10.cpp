@@ -59,8 +59,7 @@ int main(int argc, char** argv) try {
                lem::factor_of_safety_plateau(slope, deg(th), depth, strength, 26.46e3), 3)});
 
     // The blocks left after the cut, on this case's jointing, sets as in Sect. 3.1.
-    auto sm =
-        make_slope_model<plane_strain>(example::jointed_scene(g, th, 0.2, 30, 2, cli.spacing));
+    auto sm = make_slope_model<plane_strain>(example::sweep_scene(g, th, 0.2, 30, 2, cli));
     excavate(sm, excavation_procedure::vertical().at(g, depth));
     std::string blocks;
     for (int b = 0; b < sm.model.num_blocks(); ++b)

@@ -42,8 +42,7 @@ int main(int argc, char** argv) try {
       cli, "fig12", sweep::grid({{"theta_deg", thetas}}), example::dem_columns(),
       [&](const sweep::point& p, const sweep::point_context&) {
         return example::dem_row(
-            example::jointed_scene(g, p.get("theta_deg"), cohesion_mpa, phi_deg, 3, cli.spacing),
-            cli);
+            example::sweep_scene(g, p.get("theta_deg"), cohesion_mpa, phi_deg, 3, cli), cli);
       },
       [](const sweep::point& p) { return p.get("theta_deg"); }); // deeper cuts at steeper theta
 

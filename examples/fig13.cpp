@@ -108,7 +108,9 @@ int main(int argc, char** argv) try {
      << "set key left top\nset grid\nset xrange [48:82]\nset yrange [0:*]\n"
      << "eq9(t) = 2*" << c << "/(" << example::unit_weight << "*cos(t*pi/180)**2*(tan(t*pi/180)-"
      << tp << "))\n"
-     << "plot eq9(x) with lines lw 2 lc rgb 'gray40' title 'LEM, Eq. 9', '" << dir
+     << "plot eq9(x) with lines lw 2 lc rgb 'gray40' title 'LEM, Eq. 9', 0.95*eq9(x) with lines "
+        "dt 2 lc rgb 'gray60' title 'Eq. 9 - 5 %', '"
+     << dir
      << "/fig13.csv' skip 1 using 1:4 with points pt 4 ps 1.5 lc rgb 'gray20' "
         "title 'LEM, clipped polygon of the same slope', '' skip 1 using 1:2 with linespoints pt "
         "7 ps 1.3 lw 2 lc rgb 'red' title 'fdem DEM (last stable depth)'\n";

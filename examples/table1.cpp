@@ -16,14 +16,20 @@ int main(int argc, char** argv) try {
       {{"--tensile", "MPa, tensile strength of the joints (default 0.6, the Sect. 4.1 joint's)",
         &tensile},
        {"--resolution", "m, final depth bracket (default 1; 2 with --quick)", &resolution},
-       {"--step", "m, coarse stage step before marching at the resolution (default 4)", &step},
+       {"--step",
+        "m, coarse stage step before marching at the resolution (default: the "
+        "resolution, i.e. no coarse stages)",
+        &step},
        {"--theta", "comma-separated joint inclinations [deg] (default 60,65,70,75)",
         &thetas_text}});
   example::apply_threads(opt);
   example::dem_settings d;
   d.resolution =
       resolution.empty() ? (opt.quick ? 2.0 : 1.0) : example::number("--resolution", resolution);
-  if (!step.empty()) d.step = example::number("--step", step);
+  // Stages every `resolution` metres (the progressive excavation): with three sets of joints the
+  // verdict near the limit depends on the path, and a march from coarse stages gave 43 instead of
+  // 40 m at theta 60 deg (docs/REPRODUCTION.md).
+  d.step = step.empty() ? d.resolution : example::number("--step", step);
   const auto j = example::joint(0.2, 30, example::number("--tensile", tensile));
   const auto st = example::strength(j);
   const double alpha = deg(45);

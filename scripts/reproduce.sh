@@ -83,7 +83,8 @@ for n in "${present[@]}"; do
   # real, user and system seconds of the example (its own output goes to its two files).
   TIMEFORMAT='%R %U %S'
   { time { "$build/examples/$n" --out "$out" "${pass[@]}" >"$out/stdout.txt" 2>"$out/stderr.txt" || rc=$?; }; } 2>"$out/time.txt"
-  read -r real user sys <"$out/time.txt"
+  # The last line: bash may print "Terminated" (or the like) above it for a killed example.
+  read -r real user sys < <(tail -n 1 "$out/time.txt")
   wall[$n]="$(awk -v a="$real" 'BEGIN { printf "%.1f", a }')"
   cpu[$n]="$(awk -v a="$user" -v b="$sys" 'BEGIN { printf "%.1f", a + b }')"
   status[$n]=$rc

@@ -1,9 +1,11 @@
 // Shared plumbing of the parameter-study examples (Figs. 7-12): sweep options on top of the
-// example options, the jointed-slope scene of a point, its DEM critical depth as a sweep row,
-// the resumable sweep run, least-squares lines and CSV reading. Not part of the library.
+// example options, a point's DEM critical depth as a sweep row (with the DEM settings of the other
+// slope examples, slope_support.hpp), the resumable sweep run, least-squares lines and Markdown
+// tables. Not part of the library.
 #pragma once
 
 #include "example_support.hpp"
+#include "slope_support.hpp"
 
 #include "fdem/excavation/staged.hpp"
 #include "fdem/sweep/sweep.hpp"
@@ -21,20 +23,21 @@
 namespace example {
 
 /// The example options plus the sweep's: `--parallel auto|across|inside`, `--fresh`,
-/// `--resolution R` and `--step S` (depth search [m]), `--spacing S` (block size [m]).
+/// `--resolution R` and `--step S` (depth search [m]), `--spacing S` (block size [m]). The DEM
+/// settings are those of every slope example (clipped cells, density scaling, the march).
 struct sweep_cli {
   options base;
   fdem::sweep::parallelism mode = fdem::sweep::parallelism::automatic;
   bool fresh = false;
-  double step = 4.0;       ///< coarse depth step of the critical-depth search [m]
-  double resolution = 1.0; ///< width of the final [stable, failed] bracket [m]
-  double spacing = 2.0;    ///< joint spacing of every set [m] (the paper's 2 m)
+  dem_settings dem{};
 
   /// The settings that change a row: a CSV written under other ones is not resumed.
   std::string signature() const {
     std::ostringstream os;
-    os << "fdem " << fdem::version() << "; step " << step << " m; resolution " << resolution
-       << " m; spacing " << spacing << " m";
+    os << "fdem " << fdem::version() << "; step " << dem.step << " m; resolution " << dem.resolution
+       << " m; spacing " << dem.spacing << " m; clip " << dem.clip << "; density scaling "
+       << dem.density_scaling << "; "
+       << (dem.march ? "march back " + std::to_string(dem.march_back) : std::string("bisect"));
     return os.str();
   }
 };
@@ -54,11 +57,11 @@ inline sweep_cli parse_sweep_cli(int argc, char** argv, const std::string& name)
     else if (a == "--fresh")
       c.fresh = true;
     else if (a == "--resolution")
-      c.resolution = std::stod(value()), resolution_set = true;
+      c.dem.resolution = number(a, value()), resolution_set = true;
     else if (a == "--step")
-      c.step = std::stod(value()), step_set = true;
+      c.dem.step = number(a, value()), step_set = true;
     else if (a == "--spacing")
-      c.spacing = std::stod(value());
+      c.dem.spacing = number(a, value());
     else if (a == "--help" || a == "-h") {
       std::cout << "usage: " << name
                 << " [--out DIR] [--quick] [--threads N] [--parallel auto|across|inside]"
@@ -71,27 +74,10 @@ inline sweep_cli parse_sweep_cli(int argc, char** argv, const std::string& name)
   }
   c.base = parse(static_cast<int>(rest.size()), rest.data(), name);
   if (c.base.quick) {
-    if (!step_set) c.step = 8.0;
-    if (!resolution_set) c.resolution = 2.0;
+    if (!step_set) c.dem.step = 8.0;
+    if (!resolution_set) c.dem.resolution = 2.0;
   }
   return c;
-}
-
-/// A slope whose first `joint_sets` sets (1, 2 or 3, in the order of Sect. 3.1) are joints of
-/// strength (c, phi) with the paper's joint stiffness and tensile strength; the others intact.
-inline fdem::slope_scene jointed_scene(const fdem::slope_geometry& g, double theta_deg,
-                                       double cohesion_mpa, double phi_deg, int joint_sets,
-                                       double spacing) {
-  fdem::slope_scene s;
-  s.geometry = g;
-  s.theta = fdem::deg(theta_deg);
-  s.spacing = {spacing, spacing, spacing};
-  fdem::joint_material j = fdem::paper_joint();
-  j.cohesion = cohesion_mpa * 1e6;
-  j.friction_angle = fdem::deg(phi_deg);
-  for (int k = 0; k < 3; ++k)
-    s.materials[static_cast<std::size_t>(k)] = k < joint_sets ? j : fdem::paper_intact_rock();
-  return s;
 }
 
 /// The plateau slope of Figs. 10-12 (the paper gives no dimensions): alpha 45 deg, a natural
@@ -106,17 +92,20 @@ inline std::vector<std::string> dem_columns() {
 }
 
 /// The DEM critical depth of `s` in plane strain (the scene is uniform along x), vertical
-/// column excavation: Ds and the first failed depth (NaN when nothing fails up to the crest),
-/// the deepest stable depth, stages and time steps. Ds = 0 when the slope fails unexcavated.
+/// column excavation, by `critical_depth` of slope_support.hpp: Ds and the first failed depth
+/// (NaN when nothing fails up to the crest), the deepest stable depth, stages and time steps.
+/// Ds = 0 when the slope fails unexcavated.
 inline std::vector<double> dem_row(const fdem::slope_scene& s, const sweep_cli& c) {
-  auto sm = fdem::make_slope_model<fdem::plane_strain>(s);
-  fdem::dynamic_relaxation<fdem::mohr_coulomb_law, fdem::local_damping> st;
-  fdem::critical_depth_options o;
-  o.step = c.step;
-  o.resolution = c.resolution;
-  const auto r = fdem::find_critical_depth(sm, st, o);
+  const auto r = critical_depth(s, c.dem).result;
   return {r.found ? r.depth : NAN, r.found ? r.failed_depth : NAN, r.depth,
           static_cast<double>(r.stages), static_cast<double>(r.steps)};
+}
+
+/// The scene of a sweep point: the first `joint_sets` sets are joints (c [MPa], phi [deg], the
+/// paper's sigma_t 0.6 MPa), the others intact rock.
+inline fdem::slope_scene sweep_scene(const fdem::slope_geometry& g, double theta_deg, double c_mpa,
+                                     double phi_deg, int joint_sets, const sweep_cli& c) {
+  return scene(g, theta_deg, joint(c_mpa, phi_deg), joint_sets, c.dem);
 }
 
 /// Runs (or resumes) the sweep `<out>/<name>_points.csv`, longest points first by `cost`; exits
