@@ -52,8 +52,9 @@ inline parallelism parse_parallelism(const std::string& s) {
 }
 
 /// The automatic choice: across points when there are at least as many points to run as
-/// threads (on 2 cores a plane-strain slope of ~1000 blocks runs 1.9x faster across points than
-/// inside, see docs/REPRODUCTION.md), else inside, so that the last points use every thread.
+/// threads, else inside (a lone point can use threads only inside). Across points costs no more
+/// CPU than a serial run; inside, a ~1000-block plane-strain model pays two barriers a step
+/// (+38 % CPU on 2 cores, 8x when the other core is busy): docs/REPRODUCTION.md, Figs. 7-12.
 inline parallelism choose_parallelism(parallelism requested, std::size_t to_run, int threads) {
   if (requested != parallelism::automatic) return requested;
   return threads > 1 && to_run >= static_cast<std::size_t>(threads) ? parallelism::across_points
@@ -333,7 +334,9 @@ inline sweep_result run_sweep(const sweep_spec& spec, const problem& f,
     } catch (...) {
       error = "unknown exception";
     }
+#ifdef _OPENMP
 #pragma omp critical(fdem_sweep_lock)
+#endif
     {
       if (error.empty()) {
         try {
@@ -372,7 +375,9 @@ inline sweep_result run_sweep(const sweep_spec& spec, const problem& f,
 
   const long npend = static_cast<long>(pending.size());
   if (res.mode == parallelism::across_points) {
+#ifdef _OPENMP // without OpenMP the loop is serial (and -Wunknown-pragmas stays quiet)
 #pragma omp parallel for schedule(dynamic, 1) num_threads(res.threads)
+#endif
     for (long q = 0; q < npend; ++q) {
       // This thread's nested regions (the stepper's) get one thread whatever the nesting ICVs.
       parallel::set_threads(1);
