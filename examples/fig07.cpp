@@ -75,25 +75,25 @@ int main(int argc, char** argv) try {
 
   std::cout << "Fig. 7 (alpha sweep, Fig. 2 slope, theta 65 deg, c 0.2 MPa, phi 30 deg, sets 1+2 "
                "joints, plane strain)\n";
-  example::table fits{{"fit Ds = a - b alpha", "paper (Eq. 10)", "fdem DEM"}, {}};
-  fits.add({"a [m], alpha with Ds > 0", "76", example::cell_text(fit.intercept)});
-  fits.add({"b [m/deg], alpha with Ds > 0", "1.02", example::cell_text(-fit.slope, 2)});
-  fits.add({"R^2, alpha with Ds > 0", "-", example::cell_text(fit.r2, 3)});
+  example::text_table fits{{"fit Ds = a - b alpha", "paper (Eq. 10)", "fdem DEM"}, {}};
+  fits.add({"a [m], alpha with Ds > 0", "76", example::fixed(fit.intercept)});
+  fits.add({"b [m/deg], alpha with Ds > 0", "1.02", example::fixed(-fit.slope, 2)});
+  fits.add({"R^2, alpha with Ds > 0", "-", example::fixed(fit.r2, 3)});
   if (fit_all.n != fit.n) {
-    fits.add({"a [m], all alpha", "76", example::cell_text(fit_all.intercept)});
-    fits.add({"b [m/deg], all alpha", "1.02", example::cell_text(-fit_all.slope, 2)});
+    fits.add({"a [m], all alpha", "76", example::fixed(fit_all.intercept)});
+    fits.add({"b [m/deg], all alpha", "1.02", example::fixed(-fit_all.slope, 2)});
   }
   fits.print();
   std::cout << "\n";
-  example::table t{{"alpha [deg]", "slope height [m]", "paper DEM (Eq. 10) [m]", "fdem DEM [m]",
-                    "DEM vs paper", "fdem LEM, same section [m]", "paper LEM (Eq. 9) [m]"},
-                   {}};
+  example::text_table t{{"alpha [deg]", "slope height [m]", "paper DEM (Eq. 10) [m]",
+                         "fdem DEM [m]", "DEM vs paper", "fdem LEM, same section [m]",
+                         "paper LEM (Eq. 9) [m]"},
+                        {}};
   for (std::size_t k = 0; k < alphas.size(); ++k) {
     const double a = alphas[k], ds = r.value(k, "ds_dem_m");
-    t.add({example::cell_text(a), example::cell_text(50 * std::tan(deg(a))),
-           example::cell_text(76 - 1.02 * a), example::cell_text(ds),
-           example::diff_text(ds, 76 - 1.02 * a), example::cell_text(lem_depth(a)),
-           example::cell_text(eq9)});
+    t.add({example::fixed(a), example::fixed(50 * std::tan(deg(a))), example::fixed(76 - 1.02 * a),
+           example::fixed(ds), example::percent(ds, 76 - 1.02 * a), example::fixed(lem_depth(a)),
+           example::fixed(eq9)});
   }
   t.print();
   std::cout << "wall time: " << clock.seconds() << " s\n";

@@ -82,31 +82,30 @@ int main(int argc, char** argv) try {
 
   std::cout << "Fig. 8 (cohesion sweep, Fig. 2 slope, alpha 45 deg, phi 30 deg, sets 1+2 joints, "
                "plane strain)\n";
-  example::table ft{{"theta [deg]", "paper", "fdem DEM R^2", "fdem DEM dDs/dc [m/MPa]",
-                     "fdem DEM intercept [m]", "LEM same section R^2", "LEM same section dDs/dc",
-                     "Eq. 9 dDs/dc [m/MPa]"},
-                    {}};
+  example::text_table ft{{"theta [deg]", "paper", "fdem DEM R^2", "fdem DEM dDs/dc [m/MPa]",
+                          "fdem DEM intercept [m]", "LEM same section R^2",
+                          "LEM same section dDs/dc", "Eq. 9 dDs/dc [m/MPa]"},
+                         {}};
   for (std::size_t i = 0; i < thetas.size(); ++i) {
     std::vector<double> x, y;
     for (double c : cs)
       x.push_back(c), y.push_back(lem_depth(thetas[i], c));
     const auto lf = example::fit_line(x, y);
-    ft.add({example::cell_text(thetas[i]), "linear, rising", example::cell_text(fit[i].r2, 4),
-            example::cell_text(fit[i].slope), example::cell_text(fit[i].intercept),
-            example::cell_text(lf.r2, 4), example::cell_text(lf.slope),
-            example::cell_text(eq9_slope(thetas[i]))});
+    ft.add({example::fixed(thetas[i]), "linear, rising", example::fixed(fit[i].r2, 4),
+            example::fixed(fit[i].slope), example::fixed(fit[i].intercept),
+            example::fixed(lf.r2, 4), example::fixed(lf.slope),
+            example::fixed(eq9_slope(thetas[i]))});
   }
   ft.print();
   std::cout << "\n";
-  example::table t{{"theta [deg]", "c [MPa]", "fdem DEM [m]", "fdem LEM, same section [m]",
-                    "Eq. 9 [m]", "DEM vs LEM"},
-                   {}};
+  example::text_table t{{"theta [deg]", "c [MPa]", "fdem DEM [m]", "fdem LEM, same section [m]",
+                         "Eq. 9 [m]", "DEM vs LEM"},
+                        {}};
   for (std::size_t k = 0; k < pts.size(); ++k) {
     const double th = pts[k].get("theta_deg"), c = pts[k].get("cohesion_mpa");
     const double ds = r.value(k, "ds_dem_m"), lem = lem_depth(th, c);
-    t.add({example::cell_text(th), example::cell_text(c, 2), example::cell_text(ds),
-           example::cell_text(lem), example::cell_text(c * eq9_slope(th)),
-           example::diff_text(ds, lem)});
+    t.add({example::fixed(th), example::fixed(c, 2), example::fixed(ds), example::fixed(lem),
+           example::fixed(c * eq9_slope(th)), example::percent(ds, lem)});
   }
   t.print();
   std::cout << "wall time: " << clock.seconds() << " s\n";

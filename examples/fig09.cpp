@@ -75,17 +75,16 @@ int main(int argc, char** argv) try {
 
   std::cout << "Fig. 9 (friction sweep, Fig. 2 slope, alpha 45 deg, theta 65 deg, sets 1+2 joints, "
                "plane strain)\n";
-  example::table t{{"c [MPa]", "phi [deg]", "paper DEM [m]", "fdem DEM [m]",
-                    "fdem LEM, same section [m]", "Eq. 9 [m]"},
-                   {}};
+  example::text_table t{{"c [MPa]", "phi [deg]", "paper DEM [m]", "fdem DEM [m]",
+                         "fdem LEM, same section [m]", "Eq. 9 [m]"},
+                        {}};
   for (std::size_t k = 0; k < pts.size(); ++k) {
     const double c = pts[k].get("cohesion_mpa"), phi = pts[k].get("phi_deg");
     std::string paper = "-";
     if (c == 0.12 && phi == 0) paper = "15";
     if (c == 0.12 && phi == 32.5) paper = "20";
-    t.add({example::cell_text(c, 2), example::cell_text(phi), paper,
-           example::cell_text(r.value(k, "ds_dem_m")), example::cell_text(lem_depth(c, phi)),
-           example::cell_text(eq9(c, phi))});
+    t.add({example::fixed(c, 2), example::fixed(phi), paper, example::fixed(r.value(k, "ds_dem_m")),
+           example::fixed(lem_depth(c, phi)), example::fixed(eq9(c, phi))});
   }
   t.print();
   for (double c : cohesions) {
@@ -95,9 +94,9 @@ int main(int argc, char** argv) try {
         if (pts[k].get("phi_deg") == 0) d0 = r.value(k, "ds_dem_m");
         if (pts[k].get("phi_deg") == 32.5) d32 = r.value(k, "ds_dem_m");
       }
-    std::cout << "c " << c << " MPa: Ds(phi 0) / Ds(phi 32.5) = " << example::cell_text(d0 / d32, 2)
+    std::cout << "c " << c << " MPa: Ds(phi 0) / Ds(phi 32.5) = " << example::fixed(d0 / d32, 2)
               << (c == 0.12 ? " (paper 15/20 = 0.75" : " (paper: -")
-              << ", Eq. 9: " << example::cell_text(eq9(c, 0) / eq9(c, 32.5), 2) << ")\n";
+              << ", Eq. 9: " << example::fixed(eq9(c, 0) / eq9(c, 32.5), 2) << ")\n";
   }
   std::cout << "wall time: " << clock.seconds() << " s\n";
   return 0;

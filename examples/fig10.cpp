@@ -34,9 +34,9 @@ int main(int argc, char** argv) try {
   const double thetas[2] = {70, 55}; // case 1, case 2 at D = 30 m
 
   example::csv out("case,theta_deg,depth_m,area_m2");
-  example::table t{{"case", "theta [deg]", "D [m]", "exit (y, z) [m]", "wedge area [m^2]",
-                    "closed form [m^2]", "LEM F at D"},
-                   {}};
+  example::text_table t{{"case", "theta [deg]", "D [m]", "exit (y, z) [m]", "wedge area [m^2]",
+                         "closed form [m^2]", "LEM F at D"},
+                        {}};
   const lem::joint_strength strength{0.2e6, deg(30)};
   for (int i = 0; i < 2; ++i) {
     const double th = thetas[i];
@@ -52,11 +52,11 @@ int main(int argc, char** argv) try {
                : 0.5 * (-depth * depth / ta + depth * (slope.width - slope.plateau + Z / ta) +
                         Z * (Z / tt + slope.plateau - slope.width));
     out.row(i + 1, th, depth, w.area);
-    t.add({std::to_string(i + 1), example::cell_text(th), example::cell_text(depth),
-           "(" + example::cell_text(w.exit.x()) + ", " + example::cell_text(w.exit.y()) + ")",
-           example::cell_text(w.area), example::cell_text(closed),
-           example::cell_text(
-               lem::factor_of_safety_plateau(slope, deg(th), depth, strength, 26.46e3), 3)});
+    t.add({std::to_string(i + 1), example::fixed(th), example::fixed(depth),
+           "(" + example::fixed(w.exit.x()) + ", " + example::fixed(w.exit.y()) + ")",
+           example::fixed(w.area), example::fixed(closed),
+           example::fixed(lem::factor_of_safety_plateau(slope, deg(th), depth, strength, 26.46e3),
+                          3)});
 
     // The blocks left after the cut, on this case's jointing, sets as in Sect. 3.1.
     auto sm = make_slope_model<plane_strain>(example::sweep_scene(g, th, 0.2, 30, 2, cli));

@@ -77,19 +77,18 @@ int main(int argc, char** argv) try {
 
   std::cout << "Fig. 11 (LEM, plateau slope alpha 45 deg, Z_L " << g.height() << " m, d "
             << g.plateau() << " m; c 0.2 MPa, phi 30 deg)\n";
-  example::table t{{"quantity", "paper", "fdem"}, {}};
-  t.add({"theta of the minimum LEM Ds [deg]", "55-65", example::cell_text(best_theta)});
-  t.add({"minimum LEM Ds [m]", "-", example::cell_text(best)});
+  example::text_table t{{"quantity", "paper", "fdem"}, {}};
+  t.add({"theta of the minimum LEM Ds [deg]", "55-65", example::fixed(best_theta)});
+  t.add({"minimum LEM Ds [m]", "-", example::fixed(best)});
   t.add({"Eq. 12 most dangerous theta (case 1) [deg]", "60",
-         example::cell_text(lem::most_dangerous_theta(deg(phi_deg)) * 180 / M_PI)});
+         example::fixed(lem::most_dangerous_theta(deg(phi_deg)) * 180 / M_PI)});
   for (double th : {60.0, 65.0, 70.0, 75.0}) {
     const auto c1 = lem::critical_depth_triangle(deg(th), strength, unit_weight);
     const auto gov = lem::critical_depth_plateau(slope, deg(th), strength, unit_weight);
     const std::string paper = th == 60 ? "52.4" : th == 65 ? "54" : th == 70 ? "59" : "71.5";
-    t.add({"Table 1 LEM Ds, theta " + example::cell_text(th, 0) + " [m]: Eq. 11 / this slope",
-           paper,
-           example::cell_text(c1.depth) + " / " +
-               (gov.exists ? example::cell_text(gov.depth) + " (case " +
+    t.add({"Table 1 LEM Ds, theta " + example::fixed(th, 0) + " [m]: Eq. 11 / this slope", paper,
+           example::fixed(c1.depth) + " / " +
+               (gov.exists ? example::fixed(gov.depth) + " (case " +
                                  std::to_string(static_cast<int>(gov.mode)) + ")"
                            : "none (F > 1 up to the crest)")});
   }

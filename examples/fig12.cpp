@@ -73,19 +73,20 @@ int main(int argc, char** argv) try {
 
   std::cout << "Fig. 12 (DEM, three sets of joints, plateau slope alpha 45 deg, Z_L " << g.height()
             << " m, d " << g.plateau() << " m; c 0.2 MPa, phi 30 deg; plane strain)\n";
-  example::table t{{"theta [deg]", "fdem DEM [m]", "fdem LEM, same slope [m]", "DEM vs LEM",
-                    "fdem LEM F at DEM depth"},
-                   {}};
+  example::text_table t{{"theta [deg]", "fdem DEM [m]", "fdem LEM, same slope [m]", "DEM vs LEM",
+                         "fdem LEM F at DEM depth"},
+                        {}};
   for (std::size_t k = 0; k < thetas.size(); ++k) {
     const double ds = r.value(k, "ds_dem_m"), lem = lem_depth(g, thetas[k]);
-    t.add({example::cell_text(thetas[k]), example::cell_text(ds), example::cell_text(lem),
-           example::diff_text(ds, lem), example::cell_text(lem_fos(g, thetas[k], ds), 2)});
+    t.add({example::fixed(thetas[k]), example::fixed(ds), example::fixed(lem),
+           example::percent(ds, lem), example::fixed(lem_fos(g, thetas[k], ds), 2)});
   }
   t.print();
   std::cout << "\nTable 1 (paper) beside fdem:\n";
-  example::table t1{{"theta [deg]", "paper DEM [m]", "fdem DEM [m]", "paper LEM [m]",
-                     "fdem LEM [m]", "paper F (LEM at DEM depth)", "fdem F (LEM at DEM depth)"},
-                    {}};
+  example::text_table t1{{"theta [deg]", "paper DEM [m]", "fdem DEM [m]", "paper LEM [m]",
+                          "fdem LEM [m]", "paper F (LEM at DEM depth)",
+                          "fdem F (LEM at DEM depth)"},
+                         {}};
   const double paper_dem[4] = {31, 32, 36.5, 44}, paper_lem[4] = {52.4, 54, 59, 71.5},
                paper_f[4] = {1.46, 1.50, 1.49, 1.53};
   for (int i = 0; i < 4; ++i) {
@@ -93,9 +94,9 @@ int main(int argc, char** argv) try {
     double ds = NAN;
     for (std::size_t k = 0; k < thetas.size(); ++k)
       if (thetas[k] == th) ds = r.value(k, "ds_dem_m");
-    t1.add({example::cell_text(th, 0), example::cell_text(paper_dem[i]), example::cell_text(ds),
-            example::cell_text(paper_lem[i]), example::cell_text(lem_depth(g, th)),
-            example::cell_text(paper_f[i], 2), example::cell_text(lem_fos(g, th, ds), 2)});
+    t1.add({example::fixed(th, 0), example::fixed(paper_dem[i]), example::fixed(ds),
+            example::fixed(paper_lem[i]), example::fixed(lem_depth(g, th)),
+            example::fixed(paper_f[i], 2), example::fixed(lem_fos(g, th, ds), 2)});
   }
   t1.print();
   std::cout << "wall time: " << clock.seconds() << " s\n";

@@ -163,55 +163,6 @@ inline line_fit fit_line(const std::vector<double>& x, const std::vector<double>
   return f;
 }
 
-/// A table printed as Markdown (pipes), readable as text and when pasted into a page.
-struct table {
-  std::vector<std::string> head;
-  std::vector<std::vector<std::string>> rows;
-
-  void add(std::vector<std::string> row) { rows.push_back(std::move(row)); }
-  void print(std::ostream& os = std::cout) const {
-    std::vector<std::size_t> w(head.size(), 3);
-    for (std::size_t i = 0; i < head.size(); ++i)
-      w[i] = std::max(w[i], head[i].size());
-    for (const auto& r : rows)
-      for (std::size_t i = 0; i < r.size() && i < w.size(); ++i)
-        w[i] = std::max(w[i], r[i].size());
-    auto line = [&](const std::vector<std::string>& r) {
-      os << "|";
-      for (std::size_t i = 0; i < w.size(); ++i) {
-        const std::string c = i < r.size() ? r[i] : "";
-        os << " " << c << std::string(w[i] - c.size(), ' ') << " |";
-      }
-      os << "\n";
-    };
-    line(head);
-    os << "|";
-    for (std::size_t i = 0; i < w.size(); ++i)
-      os << std::string(w[i] + 2, '-') << "|";
-    os << "\n";
-    for (const auto& r : rows)
-      line(r);
-  }
-};
-
-/// A number for a table with `decimals` fixed decimals; NaN prints as "none".
-inline std::string cell_text(double v, int decimals = 1) {
-  if (!std::isfinite(v)) return "none";
-  std::ostringstream os;
-  os.setf(std::ios::fixed);
-  os.precision(decimals);
-  os << v;
-  return os.str();
-}
-
-/// "+12.3 %" of fdem against a reference, "-" when either is missing.
-inline std::string diff_text(double fdem, double reference) {
-  if (!std::isfinite(fdem) || !std::isfinite(reference) || reference == 0) return "-";
-  std::ostringstream os;
-  os.setf(std::ios::fixed | std::ios::showpos);
-  os.precision(1);
-  os << 100.0 * (fdem / reference - 1.0) << " %";
-  return os.str();
-}
+// Tables and number cells: example::text_table, fixed() and percent() (slope_support.hpp).
 
 } // namespace example

@@ -65,21 +65,20 @@ public:
     auto h = m.hot_view();
     double* diag = diag_.empty() ? nullptr : diag_.data();
     const T tdt = static_cast<T>(dt);
-#pragma omp parallel if (h.n_active_contacts >= min_parallel_contacts)
-    {
+    FDEM_OMP(parallel if (h.n_active_contacts >= min_parallel_contacts)) {
       // This thread's share of the sweep: blocks [blo, bhi), the free ones [f0, f1) of the free
       // list; blocks [zone, bhi) have contacts with the next share's blocks.
       const share sh = sweep_share(h);
       const int f0 = lower_index(h.free_blocks, 0, h.n_free_blocks, sh.blo);
       const int f1 = lower_index(h.free_blocks, f0, h.n_free_blocks, sh.bhi);
       reset_sums<Space>(h, sh.blo, sh.bhi);
-#pragma omp barrier
+      FDEM_OMP(barrier)
       for (long s = 0; s < n; ++s) {
         // Phase A: the contacts that reach into the next share, before it moves its blocks.
         if (sh.zone < sh.bhi)
           detail::contacts_reaching<Space>(h, law, tdt, h.own_offset[sh.zone], h.own_offset[sh.bhi],
                                            sh.bhi);
-#pragma omp barrier
+        FDEM_OMP(barrier)
         // Phase B: the sweep over this share's blocks. Contact forces are written out (out_f,
         // out_m) in the last step only: the blocks' sums need no copy, and it saves the bytes.
         const bool last = s == n - 1;
@@ -96,10 +95,9 @@ public:
           else
             sweep<Space, false, true>(h, tdt, sh, f0, diag);
         }
-#pragma omp barrier
+        FDEM_OMP(barrier)
         if constexpr (Damping::kinetic) {
-#pragma omp single
-          {
+          FDEM_OMP(single) {
             // Fixed-order sum: deterministic for any thread count.
             double ke = 0;
             for (int q = 0; q < h.n_free_blocks; ++q)
@@ -115,11 +113,11 @@ public:
               for (auto& w : k.w)
                 w = T(0);
             }
-#pragma omp barrier
+            FDEM_OMP(barrier)
           }
         }
         if constexpr (!std::is_same_v<std::decay_t<Hook>, no_hook>) {
-#pragma omp single
+          FDEM_OMP(single)
           hook(static_cast<const Model&>(m), s);
         }
       }

@@ -6,6 +6,15 @@
 #include <omp.h>
 #endif
 
+// FDEM_OMP(parallel for ...) is `#pragma omp parallel for ...` with OpenMP and nothing without it,
+// so that serial builds with -Werror=unknown-pragmas stay quiet.
+#define FDEM_PRAGMA(x) _Pragma(#x)
+#ifdef _OPENMP
+#define FDEM_OMP(...) FDEM_PRAGMA(omp __VA_ARGS__)
+#else
+#define FDEM_OMP(...)
+#endif
+
 namespace fdem::parallel {
 
 /// Threads a parallel region started now would use (1 without OpenMP).
