@@ -3,6 +3,8 @@
 // starts from the same state (saved after the model was built), 2 threads unless named.
 #include "bench_common.hpp"
 
+#include <cmath>
+#include <cstdint>
 #include <string>
 
 namespace {
@@ -15,6 +17,36 @@ using elastic = fdem::linear_elastic_law;
 using mc_dashpot =
     fdem::contact_law<fdem::mohr_coulomb<fdem::keep_cohesion>, fdem::contact_dashpot>;
 
+/// Stock Mohr-Coulomb under another name: not a stock law, so the kernel skips its fast path
+/// (every point intact and inside its yield surface) and calls the law at each lump point, as it
+/// does for any user-written slot. Same physics as mc_keep: the difference is the fast path.
+struct mc_generic_strength : fdem::mohr_coulomb<fdem::keep_cohesion> {};
+using mc_generic = fdem::contact_law<mc_generic_strength>;
+
+/// A user-written strength slot: Eq. 5 (friction and cohesion) without the tension cut-off and
+/// bond breakage of Eq. 4. Against mc_generic (same per-point path) it prices the cut-off.
+struct coulomb_no_cutoff {
+  static constexpr bool can_fail = true;
+  template <int NS, class T>
+  static void apply(const fdem::material_coeffs<T>& m, T area, T, T& fn, T* fs,
+                    std::uint8_t& flags) {
+    T fmax = fn * m.tan_phi + m.cohesion * area;
+    if (fmax < T(0)) fmax = T(0);
+    T mag2 = T(0);
+    for (int s = 0; s < NS; ++s)
+      mag2 += fs[s] * fs[s];
+    if (mag2 > fmax * fmax) {
+      const T scale = fmax / std::sqrt(mag2);
+      for (int s = 0; s < NS; ++s)
+        fs[s] *= scale;
+      flags = static_cast<std::uint8_t>(flags | fdem::point_slipping);
+    } else {
+      flags = static_cast<std::uint8_t>(flags & ~fdem::point_slipping);
+    }
+  }
+};
+using coulomb_custom = fdem::contact_law<coulomb_no_cutoff>;
+
 struct scene {
   int nx, ny, nz;
   bool lock_rotation;
@@ -26,6 +58,17 @@ void effect(benchmark::State& state, scene s, Damping damping) {
   m.restore(lattice_start<Space, double>()); // every variant starts from the same state
   fdem::dynamic_relaxation<Law, Damping> st(Law{}, damping);
   run_steps(state, m, st, static_cast<int>(state.range(0)));
+}
+
+/// The whole step on the plane-strain slope of Sect. 4.1 (Fig. 2, alpha 45, theta 65, the
+/// default scene) at joint spacing `spacing`: ~740 blocks at 2 m, ~3k at 1 m. The issue's
+/// per-step target for a ~1k-block plane-strain slope is read from us_per_step.
+void slope_step(benchmark::State& state, double spacing) {
+  fdem::slope_scene scene;
+  scene.spacing = {spacing, spacing, spacing};
+  auto sm = fdem::make_slope_model<fdem::plane_strain>(scene);
+  fdem::dynamic_relaxation<mc_keep, fdem::local_damping> st;
+  run_steps(state, sm.model, st, static_cast<int>(state.range(0)));
 }
 
 fdem::viscous_damping viscous() {
@@ -54,6 +97,9 @@ int main(int argc, char** argv) {
   add<space_3d, mc_keep>("3d_64k/law:mohr_coulomb_keep", cube, local);
   add<space_3d, mc_drop>("3d_64k/law:mohr_coulomb_drop", cube, local);
   add<space_3d, mc_dashpot>("3d_64k/law:mohr_coulomb_keep+dashpot", cube, local);
+  // The per-point (generic) path: stock Mohr-Coulomb renamed, and without the tension cut-off.
+  add<space_3d, mc_generic>("3d_64k/law:mohr_coulomb_keep_generic_path", cube, local);
+  add<space_3d, coulomb_custom>("3d_64k/law:coulomb_no_tension_cutoff_generic_path", cube, local);
   // Damping policies (Mohr-Coulomb, cohesion kept).
   add<space_3d, mc_keep>("3d_64k/damping:none", cube, fdem::no_damping{});
   add<space_3d, mc_keep>("3d_64k/damping:viscous", cube, viscous());
@@ -65,6 +111,17 @@ int main(int argc, char** argv) {
   add<fdem::plane_strain, mc_keep>("section_40x40/2d", scene{1, 40, 40, false}, local, {1, 2});
   add<space_3d, mc_keep>("section_40x40/3d_1_slice", scene{1, 40, 40, false}, local, {1, 2});
   add<space_3d, mc_keep>("section_40x40/3d_40_slices", cube, local, {1, 2});
+  // The paper's plane-strain slope (what table1, fig03 and the sweeps step).
+  for (double h : {2.0, 1.0}) {
+    const std::string name = "effects/slope_sect41/plane_strain/spacing_" +
+                             std::to_string(static_cast<int>(h * 10)) + "dm";
+    benchmark::RegisterBenchmark(name.c_str(), &slope_step, h)
+        ->ArgName("threads")
+        ->UseRealTime()
+        ->Unit(benchmark::kMicrosecond)
+        ->Arg(1)
+        ->Arg(2);
+  }
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   benchmark::RunSpecifiedBenchmarks();
