@@ -13,7 +13,9 @@
 #include <cstdio>
 #include <cstdlib>
 #include <limits>
+#include <string>
 #include <type_traits>
+#include <utility>
 #include <vector>
 
 namespace hard {
@@ -54,25 +56,44 @@ inline Eigen::Vector3d tilted(double beta) {
   return {0.0, g * std::sin(beta), -g * std::cos(beta)};
 }
 
-/// No NaN or Inf anywhere in the state: every block's displacement, rotation, velocity and
-/// angular velocity, and (through the hot view) every contact's force, moment and stored shear.
-template <class Model> void require_finite_state(Model& m) {
+/// Where the state first holds a NaN or an Inf ("" when it is finite everywhere). Checked:
+/// every mutable array of the model - each block's displacement, rotation, velocity, angular
+/// velocity, centroid and stage origin (through stage_displacement), the stepper's per-block
+/// force and moment sums, and each contact's force, moment and stored shear forces - and the
+/// energy terms computed from them. (The rest of the model - shapes, contact geometry, masses -
+/// is fixed at construction from validated input.)
+template <class Model> std::string first_non_finite(Model& m) {
   using M = std::decay_t<Model>;
   for (int b = 0; b < m.num_blocks(); ++b) {
-    INFO("block " << b);
-    REQUIRE(m.displacement(b).allFinite());
-    REQUIRE(m.rotation(b).allFinite());
-    REQUIRE(m.velocity(b).allFinite());
-    REQUIRE(m.angular_velocity(b).allFinite());
+    if (!m.displacement(b).allFinite()) return "displacement of block " + std::to_string(b);
+    if (!m.rotation(b).allFinite()) return "rotation of block " + std::to_string(b);
+    if (!m.velocity(b).allFinite()) return "velocity of block " + std::to_string(b);
+    if (!m.angular_velocity(b).allFinite()) return "angular velocity of block " + std::to_string(b);
+    if (!m.centroid(b).allFinite()) return "centroid of block " + std::to_string(b);
+    if (!m.stage_displacement(b).allFinite())
+      return "stage displacement of block " + std::to_string(b);
   }
   const auto h = m.hot_view();
   const auto nc = static_cast<std::size_t>(m.num_contacts());
+  const auto nb = static_cast<std::size_t>(m.num_blocks());
   auto finite = [](const auto* p, std::size_t n) {
     return std::all_of(p, p + n, [](auto x) { return std::isfinite(x); });
   };
-  REQUIRE(finite(h.out_f, nc * M::D));
-  REQUIRE(finite(h.out_m, nc * M::R));
-  REQUIRE(finite(h.fs, nc * M::P * M::NS));
+  if (!finite(h.out_f, nc * M::D)) return "a contact force";
+  if (!finite(h.out_m, nc * M::R)) return "a contact moment";
+  if (!finite(h.fs, nc * M::P * M::NS)) return "a stored shear force";
+  if (!finite(h.acc, nb * (M::D + M::R))) return "a block's force sum";
+  const auto e = m.energy();
+  if (!std::isfinite(e.kinetic) || !std::isfinite(e.strain) || !std::isfinite(e.gravity))
+    return "an energy term";
+  return {};
+}
+
+/// No NaN or Inf anywhere in the state (first_non_finite).
+template <class Model> void require_finite_state(Model& m) {
+  const std::string bad = first_non_finite(m);
+  INFO("non-finite: " << bad);
+  REQUIRE(bad.empty());
 }
 
 /// Energy samples of a run: total (kinetic + strain + gravity potential), kinetic and strain.
@@ -162,6 +183,68 @@ fdem::relax_result relax_checked(Stepper& st, Model& m, const fdem::relax_option
       std::is_same_v<T, double> ? 1e-12 : 1e3 * std::numeric_limits<T>::epsilon();
   require_energy_non_increasing(trace, omega_dt(m, r.dt), round_rel);
   return r;
+}
+
+/// A stepper that checks every relaxation it is driven through, for the layers above relax()
+/// (run_stage, find_critical_depth, sweeps) that take a stepper but no observer. relax() calls
+/// reset() once before its first step: that closes the previous relaxation's energy trace and
+/// starts a new one, so each stage is checked on its own (removing blocks between stages takes
+/// their kinetic, strain and potential energy out of the sum: not a source, but not a sink
+/// either, so a trace must not span it). Each do_steps() call is one sample (a convergence
+/// check, every 20 steps by default), sampled before the first step too. Thread-safe to use one
+/// per thread; it asserts nothing itself (Catch2 assertions are not thread-safe): read
+/// `worst_excess` (<= 0 when every trace held the bound of energy_excess()) and `non_finite`
+/// ("" when no sample saw a NaN or Inf) after close().
+template <class Inner> struct energy_checked_stepper {
+  using law_type = typename Inner::law_type;
+  using damping_type = typename Inner::damping_type;
+  Inner inner{};
+  double round_rel = 1e-12;
+  double worst_excess = -std::numeric_limits<double>::infinity();
+  std::string non_finite;
+  int traces = 0; ///< relaxations checked
+  long samples = 0;
+
+  void reset() {
+    close();
+    inner.reset();
+  }
+  const std::vector<double>& diagnostics() const { return inner.diagnostics(); }
+  template <class Model, class Hook = fdem::no_hook>
+  void do_steps(Model& m, double dt, long n, Hook&& hook = {}, bool diagnose = false) {
+    if (trace_.total.empty()) {
+      omega_dt_ = omega_dt(m, dt);
+      sample(m);
+    }
+    inner.do_steps(m, dt, n, std::forward<Hook>(hook), diagnose);
+    sample(m);
+  }
+  /// Ends the current trace (call after the last relaxation).
+  void close() {
+    if (trace_.total.empty()) return;
+    worst_excess = std::max(worst_excess, energy_excess(trace_, omega_dt_, round_rel));
+    ++traces;
+    trace_ = {};
+  }
+
+private:
+  template <class Model> void sample(Model& m) {
+    ++samples;
+    if (non_finite.empty()) non_finite = first_non_finite(m);
+    trace_.record(m);
+  }
+  energy_trace trace_;
+  double omega_dt_ = 0.0;
+};
+
+/// The checks every hard case makes, on an energy_checked_stepper after its last relaxation.
+template <class Inner> void require_checked(energy_checked_stepper<Inner>& st) {
+  st.close();
+  INFO(st.traces << " relaxations, " << st.samples << " samples; worst energy excess "
+                 << st.worst_excess << " J; non-finite: '" << st.non_finite << "'");
+  REQUIRE(st.traces > 0);
+  REQUIRE(st.non_finite.empty());
+  REQUIRE(st.worst_excess <= 0.0);
 }
 
 /// Runs with one OpenMP thread for the lifetime of the guard (tiny models: a barrier per step

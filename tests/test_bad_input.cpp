@@ -18,6 +18,8 @@
 #include <string>
 #include <vector>
 
+#include <unistd.h>
+
 using Catch::Contains;
 using fdem::deg;
 
@@ -565,4 +567,211 @@ TEST_CASE("slope scenes and critical-depth options out of range are refused by n
   REQUIRE_THROWS_WITH(fdem::excavate(sm, fdem::cut{1.0, nan_}), Contains("cut z_floor [m] = nan"));
   CHECK(sm.model.num_free_blocks() > 0);
   CHECK(sm.model.steps() == 0);
+}
+
+TEST_CASE("every slope-scene parameter: NaN, Inf and out-of-range values are refused by name",
+          "[bad_input]") {
+  const fdem::slope_scene scene{};
+  auto check = [](const fdem::slope_scene& s) { s.validate(); };
+  using S = fdem::slope_scene;
+  for (double bad : {nan_, inf_, -inf_}) {
+    std::ostringstream os;
+    os << bad;
+    const std::string v = os.str();
+    INFO("value " << v);
+    require_refused(
+        scene, [&](S& s) { s.geometry.alpha = bad; }, check, "slope alpha [rad]", v);
+    require_refused(
+        scene, [&](S& s) { s.geometry.width = bad; }, check, "slope width Y_L [m]", v);
+    require_refused(
+        scene, [&](S& s) { s.geometry.slope_run = bad; }, check, "slope run [m]", v);
+    require_refused(
+        scene, [&](S& s) { s.geometry.base = bad; }, check, "slope base z_toe [m]", v);
+    require_refused(
+        scene, [&](S& s) { s.geometry.length_x = bad; }, check, "slope length_x X_L [m]", v);
+    require_refused(
+        scene, [&](S& s) { s.theta = bad; }, check, "slope theta [rad]", v);
+    require_refused(
+        scene, [&](S& s) { s.unit_weight = bad; }, check, "slope unit weight [N/m^3]", v);
+    require_refused(
+        scene, [&](S& s) { s.gravity = bad; }, check, "slope gravity [m/s^2]", v);
+    for (std::size_t k = 0; k < 3; ++k) {
+      require_refused(
+          scene, [&](S& s) { s.spacing[k] = bad; }, check, "slope spacing [m]", v);
+      require_refused(
+          scene, [&](S& s) { s.materials[k].friction_angle = bad; }, check,
+          "joint_material.friction_angle [rad]", v);
+      if (!std::isnan(bad)) // NaN is the offset's documented default
+        require_refused(
+            scene, [&](S& s) { s.offsets[k] = bad; }, check, "slope offset [m]", v);
+    }
+  }
+  require_refused(
+      scene, [](S& s) { s.geometry.width = -70; }, check, "slope width Y_L [m]", "-70");
+  require_refused(
+      scene, [](S& s) { s.geometry.base = -1; }, check, "slope base z_toe [m]", "-1");
+  require_refused(
+      scene, [](S& s) { s.gravity = 0; }, check, "slope gravity [m/s^2]", "0");
+  require_refused(
+      scene, [](S& s) { s.theta = deg(90); }, check, "slope theta [rad]", "1.5707963267948966");
+  // The builders refuse the same scene before generating anything.
+  S bad = scene;
+  bad.theta = -1;
+  REQUIRE_THROWS_WITH(fdem::make_slope_model<fdem::plane_strain>(bad),
+                      Contains("slope theta [rad] = -1"));
+  REQUIRE_THROWS_WITH(fdem::make_slope_model<fdem::space_3d>(bad),
+                      Contains("slope theta [rad] = -1"));
+  // holding_triangle: a plane no steeper than the face cuts off no triangle.
+  using G = fdem::slope_geometry;
+  REQUIRE_THROWS_WITH(G::holding_triangle(deg(45), deg(40), 10),
+                      Contains("slope theta [rad] = 0.69813170079") &&
+                          Contains("a flatter plane cuts off no triangle"));
+  REQUIRE_THROWS_WITH(G::holding_triangle(deg(45), deg(65), 0), Contains("wedge depth [m] = 0"));
+  REQUIRE_THROWS_WITH(G::holding_triangle(deg(45), deg(65), 10, 0.5),
+                      Contains("wedge height margin = 0.5"));
+  REQUIRE_THROWS_WITH(G::holding_triangle(deg(45), deg(65), 10, 1.15, 10, 10, 50, nan_),
+                      Contains("height rounding [m] = nan"));
+}
+
+TEST_CASE("a slope scene whose block count would exceed the memory is refused with the number",
+          "[bad_input]") {
+  // The paper's slope (2950 m^2 of section) at 1 mm spacing: ~3e9 cells, ~3 TB in plane strain.
+  fdem::slope_scene s;
+  s.spacing = {1e-3, 1e-3, 1e-3};
+  std::string msg;
+  try {
+    fdem::make_slope_model<fdem::plane_strain>(s);
+  } catch (const fdem::invalid_parameter& e) {
+    msg = e.what();
+  }
+  INFO(msg);
+  std::smatch m;
+  REQUIRE(std::regex_search(msg, m, std::regex("about ([0-9.e+]+) blocks, above the limit")));
+  const double estimate = std::stod(m[1].str());
+  // area / cell area: 2950 m^2 / 1e-6 m^2 (+10 % in the estimate).
+  CHECK(estimate > 2.9e9);
+  CHECK(estimate < 3.5e9);
+  CHECK_THAT(msg, Contains("available memory") && Contains("GiB needed"));
+}
+
+TEST_CASE("excavation plans and critical-depth searches that would never end are refused",
+          "[bad_input]") {
+  const fdem::slope_geometry g = fdem::slope_geometry::paper_fig2(deg(45));
+  const auto vertical = fdem::excavation_procedure::vertical();
+  // 50 m at 0.1 mm is 5e5 stages: refused, naming the step (1e5 is the limit).
+  REQUIRE_THROWS_WITH(vertical.plan(g, 1e-4),
+                      Contains("excavation step [m] = 0.0001") && Contains("more than 1e5 stages"));
+  REQUIRE_NOTHROW(vertical.plan(g, 1e-3)); // 5e4 stages: allowed
+  REQUIRE_THROWS_WITH(vertical.plan(g, 4, nan_), Contains("excavation max depth [m] = nan"));
+  REQUIRE_THROWS_WITH(vertical.plan(g, -4), Contains("excavation step [m] = -4"));
+  REQUIRE_THROWS_WITH(fdem::excavation_procedure::horizontal(nan_).at(g, 1),
+                      Contains("horizontal-layer final depth [m] = nan"));
+  fdem::slope_geometry bad_g = g;
+  bad_g.alpha = nan_;
+  REQUIRE_THROWS_WITH(vertical.at(bad_g, 1), Contains("slope alpha [rad] = nan"));
+
+  // The search: a step below ulp(depth) would never advance (d + step == d), and any step
+  // giving more than 1e5 coarse stages would run for days; likewise a march resolution.
+  fdem::slope_scene small;
+  small.geometry = {deg(45), 12.0, 8.0, 2.0, 4.0};
+  auto sm = fdem::make_slope_model<fdem::plane_strain>(small);
+  fdem::dynamic_relaxation<> st;
+  fdem::critical_depth_options o;
+  o.step = 1e-15;
+  REQUIRE_THROWS_WITH(fdem::find_critical_depth(sm, st, o),
+                      Contains("critical depth step [m] = 1.0000000000000001e-15") &&
+                          Contains("more than 1e5 coarse stages"));
+  o.step = 4;
+  o.refine = fdem::critical_depth_options::march;
+  o.resolution = 1e-6;
+  REQUIRE_THROWS_WITH(fdem::find_critical_depth(sm, st, o),
+                      Contains("critical depth resolution [m] = 9.9999999999999995e-07") &&
+                          Contains("more than 1e5 march stages"));
+  o.resolution = 1;
+  o.march_back = -1;
+  REQUIRE_THROWS_WITH(fdem::find_critical_depth(sm, st, o),
+                      Contains("critical_depth_options.march_back = -1"));
+  CHECK(sm.model.steps() == 0); // every refusal came before the first relaxation
+}
+
+TEST_CASE("sweep inputs out of range are refused by name, before any point runs",
+          "[bad_input][sweep]") {
+  namespace sw = fdem::sweep;
+  // Points and grids.
+  REQUIRE_THROWS_WITH(sw::range(nan_, 1, 0.1), Contains("sweep range lo = nan"));
+  REQUIRE_THROWS_WITH(sw::range(0, inf_, 0.1), Contains("sweep range hi = inf"));
+  REQUIRE_THROWS_WITH(sw::range(0, 1, 0), Contains("sweep range step = 0"));
+  REQUIRE_THROWS_WITH(sw::range(0, 1, nan_), Contains("sweep range step = nan"));
+  REQUIRE_THROWS_WITH(sw::range(1, 0, 0.1), Contains("sweep range hi = 0") && Contains(">= lo"));
+  // 1e9 values (and a count beyond LONG_MAX for a smaller step) are refused by the step.
+  REQUIRE_THROWS_WITH(sw::range(0, 1, 1e-9),
+                      Contains("sweep range step = 1.0000000000000001e-09") &&
+                          Contains("more than 1e7 values"));
+  REQUIRE_THROWS_WITH(sw::range(0, 1e300, 1e-300), Contains("more than 1e7 values"));
+  REQUIRE_THROWS_WITH(sw::grid({}), Contains("sweep grid axes = 0"));
+  REQUIRE_THROWS_WITH(sw::grid({{"theta_deg", {}}}),
+                      Contains("sweep grid axis = theta_deg") && Contains("has no values"));
+  REQUIRE_THROWS_WITH(sw::parse_parallelism("both"), Contains("sweep parallelism = both"));
+  const sw::point p{{{"a", 1.0}}};
+  REQUIRE_THROWS_WITH(p.get("b"), Contains("sweep point parameter = b"));
+
+  // Specs and options: refused before the problem is called or the file is touched.
+  const std::string csv = "/tmp/fdem_bad_input_sweep_" + std::to_string(::getpid()) + ".csv";
+  int calls = 0;
+  const sw::problem f = [&](const sw::point& q, const sw::point_context&) {
+    ++calls;
+    return std::vector<double>{q.get("a")};
+  };
+  sw::sweep_spec spec;
+  spec.csv_path = csv;
+  spec.points = sw::grid({{"a", {1, 2}}});
+  spec.result_columns = {"x"};
+  sw::sweep_options quiet;
+  quiet.log = nullptr;
+  auto refused = [&](const sw::sweep_spec& s, const sw::sweep_options& o, const std::string& what) {
+    INFO("expecting '" << what << "'");
+    REQUIRE_THROWS_AS(sw::run_sweep(s, f, o), fdem::invalid_parameter);
+    REQUIRE_THROWS_WITH(sw::run_sweep(s, f, o), Contains(what));
+  };
+  {
+    auto s = spec;
+    s.csv_path.clear();
+    refused(s, quiet, "sweep csv_path = ''");
+    s = spec;
+    s.points.clear();
+    refused(s, quiet, "sweep points = 0");
+    s = spec;
+    s.result_columns = {"x,y"};
+    refused(s, quiet, "sweep column name = 'x,y'");
+    s = spec;
+    s.result_columns = {"a"};
+    refused(s, quiet, "sweep column name = a is invalid: appears twice");
+    s = spec;
+    s.points.push_back(s.points.front());
+    refused(s, quiet, "sweep point = 2 is invalid: repeats an earlier point");
+    s = spec;
+    s.points[1].params[0].name = "b";
+    refused(s, quiet, "sweep point = 1 is invalid: has other parameter names");
+  }
+  {
+    auto o = quiet;
+    o.precision = 5;
+    refused(spec, o, "sweep precision = 5");
+    o = quiet;
+    o.threads = -2;
+    refused(spec, o, "sweep_options.threads = -2");
+    o = quiet;
+    o.cost = [](const sw::point& q) { return q.get("a") > 1 ? nan_ : 1.0; };
+    refused(spec, o, "sweep_options.cost of point a=2 = nan");
+  }
+  REQUIRE_THROWS_WITH(sw::run_sweep(spec, sw::problem{}, quiet), Contains("sweep problem = empty"));
+  CHECK(calls == 0);
+  CHECK_FALSE(std::ifstream(csv).good());
+  // A result asked for a column it does not have, or for a point without a row.
+  sw::sweep_result r;
+  r.columns = {"a", "x"};
+  r.rows = {"1,2", ""};
+  r.cells = {{1, 2}, {}};
+  REQUIRE_THROWS_WITH(r.value(0, "y"), Contains("sweep column = y") && Contains("does not exist"));
+  REQUIRE_THROWS_WITH(r.value(1, "x"), Contains("sweep point = 1") && Contains("has no row"));
 }

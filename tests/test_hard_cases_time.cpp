@@ -12,6 +12,8 @@
 #include <Eigen/Eigenvalues>
 
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -131,9 +133,15 @@ TEST_CASE("every contact of a block breaks in the same step", "[hard]") {
   const double dt = 0.8 * m.stable_time_step(1.0);
   REQUIRE(dt > 5e-4);
   const std::size_t all_points = 3 * 2;
+  // The energy through the breakage, sampled at every step: breaking releases the bonds'
+  // strain energy (a sink), so the bound of hard_support.hpp holds across it.
+  energy_trace trace;
+  trace.record(m);
   st.do_steps(m, dt, 1);
+  trace.record(m);
   CHECK(m.broken_points().empty());
   st.do_steps(m, dt, 1);
+  trace.record(m);
   CHECK(m.broken_points().size() == all_points);
   require_finite_state(m);
   // Broken and open (ceiling) or broken and sliding without normal load (walls): no force, up
@@ -144,6 +152,8 @@ TEST_CASE("every contact of a block breaks in the same step", "[hard]") {
   for (int c = 0; c < m.num_contacts(); ++c)
     for (int d = 0; d < 2; ++d)
       CHECK(std::abs(h.out_f[2 * c + d]) < 1e-6);
+  trace.record(m);
+  require_energy_non_increasing(trace, omega_dt(m, dt));
   m.begin_stage();
   const auto r = relax_checked(st, m);
   REQUIRE(r.verdict == verdict::failed);
@@ -264,6 +274,10 @@ TEST_CASE("an undamped run of 1e6 steps conserves the leapfrog invariant", "[har
   require_finite_state(m);
   INFO("H0 = " << h0 << " J, drift " << drift << " J, energy() mismatch / bound "
                << worst_mismatch);
+  if (std::getenv("FDEM_HARD_REPORT"))
+    std::printf("undamped 1e6 steps: H0 %.6g J, drift %.3g J (%.3g of H0), energy() mismatch "
+                "%.3g of its bound\n",
+                h0, drift, drift / h0, worst_mismatch);
   CHECK(drift <= 1e-9 * h0);
   CHECK(worst_mismatch <= 1.0);
 }

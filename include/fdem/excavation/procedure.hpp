@@ -19,6 +19,11 @@ struct cut {
   bool contains(const Eigen::Vector2d& yz) const { return yz.x() < y_face && yz.y() > z_floor; }
 };
 
+/// The most stages a plan or a critical-depth search may have: a step so small that it would
+/// take more is refused, naming it (1e5 stages of even a tiny model would run for days, and a
+/// count beyond INT_MAX would overflow the stage counter).
+constexpr double max_excavation_stages = 1e5;
+
 /// One stage of a plan: the depth it reaches (height of the cut face) and its region.
 struct excavation_stage {
   double depth = 0.0;
@@ -72,6 +77,8 @@ struct excavation_procedure {
     detail::require_positive("excavation step [m]", step);
     detail::require_non_negative("excavation max depth [m]", max);
     const double top = max > 0 ? max : max_depth(g);
+    detail::require(top / step <= max_excavation_stages, "excavation step [m]", step,
+                    "gives more than 1e5 stages (max_excavation_stages): use a larger step");
     excavation_plan p;
     const int n = static_cast<int>(std::floor(top / step + 1e-9));
     for (int k = 1; k <= n; ++k)

@@ -134,6 +134,12 @@ critical_depth_result find_critical_depth(slope_model<Space, T>& sm, Stepper& st
   // A procedure that cannot reach its own deepest stage (say a horizontal-layer final depth of
   // 0 or beyond the slope) is refused now, not after the depth-0 relaxation has run.
   opt.procedure.at(g, top);
+  detail::require(top / opt.step <= max_excavation_stages, "critical depth step [m]", opt.step,
+                  "gives more than 1e5 coarse stages (max_excavation_stages)");
+  detail::require(opt.refine != critical_depth_options::march ||
+                      top / opt.resolution <= max_excavation_stages,
+                  "critical depth resolution [m]", opt.resolution,
+                  "gives more than 1e5 march stages (max_excavation_stages)");
   detail::require(opt.monitor < sm.model.num_blocks(), "critical_depth_options.monitor",
                   opt.monitor, "must be -1 (none) or a block index of the model");
   critical_depth_result res;

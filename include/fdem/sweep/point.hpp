@@ -49,6 +49,9 @@ inline std::vector<double> range(double lo, double hi, double step) {
   fdem::detail::require_finite("sweep range hi", hi);
   fdem::detail::require_positive("sweep range step", step);
   fdem::detail::require(hi >= lo, "sweep range hi", hi, "must be >= lo");
+  // Also keeps the count below LONG_MAX (converting a larger double to long is undefined).
+  fdem::detail::require((hi - lo) / step <= 1e7, "sweep range step", step,
+                        "gives more than 1e7 values");
   std::vector<double> v;
   const long n = static_cast<long>(std::floor((hi - lo) / step + 1e-9));
   for (long k = 0; k <= n; ++k)

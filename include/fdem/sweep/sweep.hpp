@@ -16,6 +16,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <exception>
 #include <fstream>
@@ -204,6 +205,8 @@ inline sweep_result run_sweep(const sweep_spec& spec, const problem& f,
   fdem::detail::require(static_cast<bool>(f), "sweep problem", "empty", "must be callable");
   fdem::detail::require(opt.precision >= 6 && opt.precision <= 17, "sweep precision", opt.precision,
                         "must be in [6, 17]");
+  fdem::detail::require(opt.threads >= 0, "sweep_options.threads", opt.threads,
+                        "must be >= 0 (0 = parallel::max_threads())");
   const auto t0 = std::chrono::steady_clock::now();
   const auto now = [&] {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -279,8 +282,14 @@ inline sweep_result run_sweep(const sweep_spec& spec, const problem& f,
     if (!res.done(k)) pending.push_back(k);
   if (opt.cost) {
     std::vector<double> c(n, 0.0);
-    for (std::size_t k : pending)
+    for (std::size_t k : pending) {
       c[k] = opt.cost(spec.points[k]);
+      // A NaN would break the sort's strict weak ordering (undefined behaviour).
+      fdem::detail::require(
+          std::isfinite(c[k]),
+          ("sweep_options.cost of point " + detail::describe_point(spec.points[k])).c_str(), c[k],
+          "must be finite");
+    }
     std::stable_sort(pending.begin(), pending.end(),
                      [&](std::size_t a, std::size_t b) { return c[a] > c[b]; });
   }
