@@ -240,4 +240,14 @@ TEST_CASE("march refinement finds the failure a bisection of coarse stages jumps
   CHECK(march.failed_depth == Approx(progressive.failed_depth));
   CHECK(march.stages < progressive.stages);
   CHECK(bisect.depth >= march.depth);
+  // Coarse stages at the resolution are the progressive excavation already: the march keeps
+  // their bracket instead of rerunning march_back + 1 of them from a saved state (same stages,
+  // same deterministic verdicts, so exactly the progressive run, each depth relaxed once).
+  const auto fine = refined_depth(s, 1.0, 1.0, critical_depth_options::march);
+  CHECK(fine.depth == progressive.depth);
+  CHECK(fine.failed_depth == progressive.failed_depth);
+  CHECK(fine.stages == progressive.stages);
+  CHECK(fine.steps == progressive.steps);
+  for (std::size_t i = 1; i < fine.history.size(); ++i)
+    CHECK(fine.history[i].depth > fine.history[i - 1].depth);
 }

@@ -90,6 +90,8 @@ struct critical_depth_options {
   /// last stable one and advances by `resolution` to the first failure. It also finds a failure
   /// that the coarse step jumped over within those stages: in a blocky slope stability is not
   /// monotonic, a joint plane's wedge being heaviest when the cut first exposes its toe.
+  /// Coarse stages no wider than the resolution are that march already: their bracket stands
+  /// (marching again would rerun the same stages to the same verdicts).
   enum refine_type { bisect, march };
   refine_type refine = bisect;
   int march_back = 1; ///< coarse stable stages to back off before marching (`march` only)
@@ -169,13 +171,18 @@ critical_depth_result find_critical_depth(slope_model<Space, T>& sm, Stepper& st
   }
   double stable = 0.0, failed = -1.0;
   auto saved = sm.model.save();
+  // Coarse stages at most `resolution` apart are already the progressive excavation that the
+  // march would retrace: rerunning march_back + 1 of them from a saved state would repeat the
+  // same stages to the same verdicts (the stepper is deterministic), so there is no march.
+  const bool march_refine =
+      opt.refine == critical_depth_options::march && opt.step > opt.resolution + 1e-9;
   // The last march_back + 1 stable coarse states, oldest first (march only).
   std::vector<std::pair<double, decltype(saved)>> recent{{0.0, saved}};
   for (double d = std::min(opt.step, top); d <= top + 1e-9; d = std::min(d + opt.step, top)) {
     if (record(stage(d))) {
       stable = d;
       saved = sm.model.save();
-      if (opt.refine == critical_depth_options::march) {
+      if (march_refine) {
         recent.emplace_back(d, saved);
         if (recent.size() > static_cast<std::size_t>(opt.march_back) + 1)
           recent.erase(recent.begin());
@@ -193,8 +200,7 @@ critical_depth_result find_critical_depth(slope_model<Space, T>& sm, Stepper& st
     res.reason = "no failure up to the deepest stage (" + std::to_string(top) + " m)";
     return finish();
   }
-  if (opt.refine == critical_depth_options::march &&
-      failed - recent.front().first > opt.resolution + 1e-9) {
+  if (march_refine && failed - recent.front().first > opt.resolution + 1e-9) {
     // From the oldest kept stable state, stages every `resolution` until the first that is not
     // stable; one that holds where the coarse stage failed (another path) marches on.
     stable = recent.front().first;
