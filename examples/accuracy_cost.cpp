@@ -233,8 +233,8 @@ int main(int argc, char** argv) try {
       k.spacing = h;
     });
   add("space", "3d_thin_slab", [](knobs& k) { k.three_d = true; });
-  // float: the unbalanced-force ratio of this model does not settle to 1e-5 in single precision
-  // (round-off of the contact-force sums), so float runs at looser tolerances, double beside it.
+  // float: in single precision this model's unbalanced-force ratio levels off at ~1e-4 and its
+  // kinetic ratio at ~3e-4 (round-off of the force sums), so float runs at looser tolerances.
   for (double t : {1e-4, 1e-3})
     add("precision", "float_tol_" + label(t), [t](knobs& k) {
       k.single = true;
