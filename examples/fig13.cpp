@@ -25,7 +25,8 @@ std::string moved_text(const example::moving_mass& m) {
 
 int main(int argc, char** argv) try {
   const example::stopwatch clock;
-  std::string cohesion = "0.13", resolution, step, thetas_text, spacing, shift, intact_tensile;
+  std::string cohesion = "0.13", resolution, step, thetas_text, spacing, shift, intact_tensile,
+              parallel_mode = "auto";
   const auto opt = example::parse_with(
       argc, argv, "fig13",
       {{"--cohesion", "MPa, cohesion of the set-1 joints (default 0.13, Sect. 4.1)", &cohesion},
@@ -38,8 +39,8 @@ int main(int argc, char** argv) try {
         &shift},
        {"--intact-tensile", "MPa, tensile strength of the intact rock (default 0.6, Sect. 4.1)",
         &intact_tensile},
-       {"--theta", "comma-separated joint inclinations [deg] (default 50,55,...,80)",
-        &thetas_text}});
+       {"--theta", "comma-separated joint inclinations [deg] (default 50,55,...,80)", &thetas_text},
+       {"--parallel", example::parallel_help(), &parallel_mode}});
   example::apply_threads(opt);
   example::dem_settings d;
   d.resolution =
@@ -64,6 +65,17 @@ int main(int argc, char** argv) try {
                          "bracket [m]", "LEM Eq. 9 [m]", "LEM same slope [m]", "DEM vs Eq. 9",
                          "moved: blocks, set 1 / intact boundary [m], F", "wall [s]"},
                         {}};
+  // Each theta's slope and LEM first (cheap, serial), then the critical depths, in parallel
+  // across thetas or one after the other (--parallel, example::run_jobs).
+  struct theta_point {
+    double theta;
+    lem::critical_depth eq9;
+    slope_geometry g;
+    double geo_depth;
+    example::dem_depth r;
+    double wall = 0;
+  };
+  std::vector<theta_point> pts;
   for (const double th : thetas) {
     const auto eq9 = lem::critical_depth_triangle(alpha, deg(th), st, example::unit_weight);
     if (!eq9.exists) {
@@ -76,23 +88,41 @@ int main(int argc, char** argv) try {
     if (!geo.exists || geo.mode != lem::wedge_case::triangle)
       throw std::runtime_error("fig13: the slope for theta " + std::to_string(th) +
                                " does not hold a triangular wedge: " + geo.reason);
+    pts.push_back({th, eq9, g, geo.depth, {}, 0.0});
+  }
+  std::vector<double> cost;
+  for (const auto& p : pts)
+    cost.push_back(p.g.height() * p.g.width);
+  const auto mode = example::run_jobs(pts.size(), cost, parallel_mode, [&](std::size_t i) {
+    auto& p = pts[i];
     const example::stopwatch point;
-    auto sc = example::scene(g, th, j, 1, d);
-    if (!intact_tensile.empty())
-      for (std::size_t k = 1; k < 3; ++k)
-        sc.materials[k].tensile_strength =
-            1e6 * example::number("--intact-tensile", intact_tensile);
-    const auto r = example::critical_depth(sc, d);
-    const double wall = point.seconds();
-    out.row(th, r.ds(), eq9.depth, geo.depth);
+    try {
+      auto sc = example::scene(p.g, p.theta, j, 1, d);
+      if (!intact_tensile.empty())
+        for (std::size_t k = 1; k < 3; ++k)
+          sc.materials[k].tensile_strength =
+              1e6 * example::number("--intact-tensile", intact_tensile);
+      p.r = example::critical_depth(sc, d);
+    } catch (const std::exception& e) {
+      throw std::runtime_error("theta " + std::to_string(p.theta) + ": " + e.what());
+    }
+    p.wall = point.seconds();
+    std::ostringstream line;
+    line << "theta " << p.theta << " deg done: Ds " << example::fixed(p.r.ds()) << " m ("
+         << p.r.result.reason << "), " << p.wall << " s\n";
+    example::say(line.str());
+  });
+  for (const auto& p : pts) {
+    const auto& r = p.r;
+    const auto& g = p.g;
+    out.row(p.theta, r.ds(), p.eq9.depth, p.geo_depth);
     t.add(
-        {example::fixed(th, 0), example::fixed(g.height(), 0) + " x " + example::fixed(g.width, 0),
+        {example::fixed(p.theta, 0),
+         example::fixed(g.height(), 0) + " x " + example::fixed(g.width, 0),
          std::to_string(r.blocks), example::fixed(r.ds()),
          "[" + example::fixed(r.result.depth) + ", " + example::fixed(r.result.failed_depth) + "]",
-         example::fixed(eq9.depth), example::fixed(geo.depth), example::percent(r.ds(), eq9.depth),
-         moved_text(r.moved), example::fixed(wall, 1)});
-    std::cout << "theta " << th << " deg done: Ds " << example::fixed(r.ds()) << " m ("
-              << r.result.reason << "), " << wall << " s\n";
+         example::fixed(p.eq9.depth), example::fixed(p.geo_depth),
+         example::percent(r.ds(), p.eq9.depth), moved_text(r.moved), example::fixed(p.wall, 1)});
   }
   const std::string dir = opt.out;
   out.write(dir + "/fig13.csv");
@@ -121,7 +151,10 @@ int main(int argc, char** argv) try {
       << " MPa, phi 30 deg, sigma_t 0.6 MPa; sets 2, 3 intact rock; alpha 45 deg; plane "
          "strain, "
       << d.spacing << " m blocks clipped to the section, vertical columns, step " << d.step
-      << " m, resolution " << d.resolution << " m)\n"
+      << " m, resolution " << d.resolution << " m; "
+      << (mode == sweep::parallelism::across_points ? "thetas in parallel"
+                                                    : "every thread inside each depth")
+      << ")\n"
       << "paper: DEM and Eq. 9 'almost identical'. 'moved mass F' = rigid-block LEM of the "
          "blocks the first failed stage moved, sliding on set 1 with no strength on its intact "
          "boundary.\n";

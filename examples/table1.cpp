@@ -10,7 +10,7 @@ using namespace fdem;
 
 int main(int argc, char** argv) try {
   const example::stopwatch clock;
-  std::string tensile = "0.6", resolution, step, thetas_text;
+  std::string tensile = "0.6", resolution, step, thetas_text, parallel_mode = "auto";
   const auto opt = example::parse_with(
       argc, argv, "table1",
       {{"--tensile", "MPa, tensile strength of the joints (default 0.6, the Sect. 4.1 joint's)",
@@ -20,8 +20,8 @@ int main(int argc, char** argv) try {
         "m, coarse stage step before marching at the resolution (default: the "
         "resolution, i.e. no coarse stages)",
         &step},
-       {"--theta", "comma-separated joint inclinations [deg] (default 60,65,70,75)",
-        &thetas_text}});
+       {"--theta", "comma-separated joint inclinations [deg] (default 60,65,70,75)", &thetas_text},
+       {"--parallel", example::parallel_help(), &parallel_mode}});
   example::apply_threads(opt);
   example::dem_settings d;
   d.resolution =
@@ -50,17 +50,47 @@ int main(int argc, char** argv) try {
                          "paper F at DEM depth", "fdem F at DEM depth", "slope H x Y_L [m]",
                          "blocks", "wall [s]"},
                         {}};
-  for (const double th : thetas) {
-    const auto eq9 = lem::critical_depth_triangle(alpha, deg(th), st, example::unit_weight);
-    const auto g = slope_geometry::holding_triangle(alpha, deg(th), eq9.depth);
+  // Each theta's slope and LEM first (cheap, serial), then the critical depths, in parallel
+  // across thetas or one after the other (--parallel, example::run_jobs).
+  const std::size_t n = thetas.size();
+  std::vector<lem::critical_depth> eq9s(n);
+  std::vector<slope_geometry> geometries(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double th = thetas[i];
+    eq9s[i] = lem::critical_depth_triangle(alpha, deg(th), st, example::unit_weight);
+    geometries[i] = slope_geometry::holding_triangle(alpha, deg(th), eq9s[i].depth);
+    const auto& g = geometries[i];
     const auto geo =
         lem::critical_depth_polygon(g.lem_slope(), g.base, deg(th), st, example::unit_weight);
     if (!geo.exists || geo.mode != lem::wedge_case::triangle)
       throw std::runtime_error("table1: the slope for theta " + std::to_string(th) +
                                " does not hold a triangular wedge: " + geo.reason);
+  }
+  std::vector<example::dem_depth> depths(n);
+  std::vector<double> walls(n, 0.0), cost(n);
+  for (std::size_t i = 0; i < n; ++i)
+    cost[i] = geometries[i].height() * geometries[i].width;
+  const auto mode = example::run_jobs(n, cost, parallel_mode, [&](std::size_t i) {
     const example::stopwatch point;
-    const auto r = example::critical_depth(example::scene(g, th, j, 3, d), d);
-    const double wall = point.seconds();
+    try {
+      depths[i] = example::critical_depth(example::scene(geometries[i], thetas[i], j, 3, d), d);
+    } catch (const std::exception& e) {
+      throw std::runtime_error("theta " + std::to_string(thetas[i]) + ": " + e.what());
+    }
+    walls[i] = point.seconds();
+    std::ostringstream line;
+    line << "theta " << thetas[i] << " deg done: Ds " << example::fixed(depths[i].ds()) << " m ("
+         << depths[i].result.reason << "), " << depths[i].result.stages << " stages, " << walls[i]
+         << " s\n";
+    example::say(line.str());
+  });
+
+  for (std::size_t i = 0; i < n; ++i) {
+    const double th = thetas[i];
+    const auto& eq9 = eq9s[i];
+    const auto& g = geometries[i];
+    const auto& r = depths[i];
+    const double wall = walls[i];
     const double ds = r.ds();
     // Eq. 8 at the DEM's depth (the paper's third row); the wedge is a triangle there.
     const double fos =
@@ -75,8 +105,6 @@ int main(int argc, char** argv) try {
          example::percent(ds, eq9.depth), paper ? example::fixed(paper_fos[k], 2) : "-",
          example::fixed(fos, 2), example::fixed(g.height(), 0) + " x " + example::fixed(g.width, 0),
          std::to_string(r.blocks), example::fixed(wall, 1)});
-    std::cout << "theta " << th << " deg done: Ds " << example::fixed(ds) << " m ("
-              << r.result.reason << "), " << r.result.stages << " stages, " << wall << " s\n";
   }
   const std::string dir = opt.out;
   out.write(dir + "/table1.csv");
@@ -102,8 +130,12 @@ int main(int argc, char** argv) try {
             << j.tensile_strength / 1e6
             << " MPa; alpha 45 deg; plane strain, 2 m blocks clipped to the section, vertical "
                "columns, step "
-            << d.step << " m, resolution " << d.resolution
-            << " m). F = Eq. 8 at the DEM depth (the paper's LEM factor of safety row).\n";
+            << d.step << " m, resolution " << d.resolution << " m; "
+            << (mode == sweep::parallelism::across_points
+                    ? "thetas in parallel on " + std::to_string(parallel::max_threads()) +
+                          " threads"
+                    : "every thread inside each depth")
+            << "). F = Eq. 8 at the DEM depth (the paper's LEM factor of safety row).\n";
   t.print();
   std::cout << "CSV " << dir << "/table1.csv, plot " << dir << "/table1.png\n"
             << "wall time: " << clock.seconds() << " s\n";

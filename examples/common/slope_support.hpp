@@ -9,11 +9,13 @@
 #include "fdem/excavation/staged.hpp"
 #include "fdem/integrate/density_scaling.hpp"
 #include "fdem/lem/polygon_wedge.hpp"
+#include "fdem/sweep/sweep.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <functional>
 #include <iostream>
+#include <numeric>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -107,6 +109,12 @@ struct dem_settings {
   /// Shift of the set-1 planes normal to themselves, as a fraction of the spacing, from the
   /// default position (a plane through the toe): where the planes cross the cut's floor.
   double set1_shift = 0.0;
+  /// Steps per window of the energy failure criterion (relax_options::energy_window_steps, whose
+  /// library default is 2000): a stage fails when the kinetic energy rises over 4 windows while
+  /// the ratio stays above 1e-2. With 1000 a sliding wedge is called failed after 5000 steps
+  /// instead of 10000, 7-10 % of the steps of a Fig. 13 depth. Measured: every stage of Table 1
+  /// and Fig. 13 keeps its verdict, and so every critical depth (docs/REPRODUCTION.md).
+  long energy_window_steps = 1000;
 };
 
 /// A slope at joint inclination theta [deg] whose first `joint_sets` sets (in the order of
@@ -238,6 +246,7 @@ critical_depth(const fdem::slope_scene& s, const dem_settings& d,
   o.max_depth = max_depth;
   o.refine = d.march ? fdem::critical_depth_options::march : fdem::critical_depth_options::bisect;
   o.march_back = d.march_back;
+  o.relax.energy_window_steps = d.energy_window_steps;
   auto sm = build(s, d, o.relax);
   dem_depth out;
   out.blocks = sm.model.num_blocks();
@@ -247,6 +256,80 @@ critical_depth(const fdem::slope_scene& s, const dem_settings& d,
   if (out.result.found && out.result.failed_depth > 0)
     out.moved = moving_mass_of(sm, out.result, procedure.at(s.geometry, out.result.failed_depth));
   return out;
+}
+
+// ---- several critical depths -------------------------------------------------------------------
+
+/// The `--parallel` option of the examples that compute one critical depth per parameter value.
+inline const char* parallel_help() {
+  return "auto|across|inside: the critical depths in parallel, each model stepping on one "
+         "thread, or one after the other with every thread inside each (default auto: across "
+         "with at least as many depths as threads and none more than a thread's share of the "
+         "work; the depths do not depend on it)";
+}
+
+/// Runs `job(i)` for every i in [0, n), the largest `cost[i]` first: across the threads, each
+/// job's model stepping on one thread, or one after the other with every thread inside each job,
+/// as `mode_text` says (auto|across|inside: fdem::sweep::choose_parallelism, and inside when one
+/// job costs more than a thread's share of the sum of `cost`). On 2 cores two
+/// serial models run at full speed each, where one model's steps on two threads pay two
+/// barriers a step (1.5x, not 2x, on a 2525-block slope; far worse when the other core is busy);
+/// the stepper's results do not depend on the thread count. A job that throws does not stop the
+/// others; the first failure in index order is rethrown once all have run. Returns the mode used.
+template <class Job>
+fdem::sweep::parallelism run_jobs(std::size_t n, const std::vector<double>& cost,
+                                  const std::string& mode_text, Job&& job) {
+  fdem::detail::require(cost.size() == n, "run_jobs cost entries", cost.size(),
+                        "must be one per job");
+  const int threads = fdem::parallel::max_threads();
+  const auto requested = fdem::sweep::parse_parallelism(mode_text);
+  auto mode = fdem::sweep::choose_parallelism(requested, n, threads);
+  // Automatic: not across when one job is more than a thread's share of the whole, since it
+  // would then run alone on one thread at the end (Fig. 13: theta 50 deg is 70 % of the work;
+  // across 108 s, inside 86 s on 2 cores).
+  double total = 0, largest = 0;
+  for (const double c : cost) {
+    total += c;
+    largest = std::max(largest, c);
+  }
+  if (requested == fdem::sweep::parallelism::automatic && largest > total / threads)
+    mode = fdem::sweep::parallelism::inside_points;
+  std::vector<std::size_t> order(n);
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t a, std::size_t b) { return cost[a] > cost[b]; });
+  std::vector<std::string> errors(n);
+  auto run_one = [&](std::size_t i) {
+    try {
+      job(i);
+    } catch (const std::exception& e) {
+      errors[i] = e.what();
+    }
+  };
+  if (mode == fdem::sweep::parallelism::across_points) {
+    const long count = static_cast<long>(n);
+#ifdef _OPENMP // serial builds: a plain loop (and -Wunknown-pragmas stays quiet)
+#pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
+#endif
+    for (long q = 0; q < count; ++q) {
+      fdem::parallel::set_threads(1); // this thread's model steps serially (no nested team)
+      run_one(order[static_cast<std::size_t>(q)]);
+    }
+  } else {
+    for (const std::size_t i : order)
+      run_one(i);
+  }
+  for (std::size_t i = 0; i < n; ++i)
+    if (!errors[i].empty()) throw std::runtime_error(errors[i]);
+  return mode;
+}
+
+/// Writes `text` to std::cout at once (whole lines from parallel jobs).
+inline void say(const std::string& text) {
+#ifdef _OPENMP
+#pragma omp critical(example_say)
+#endif
+  std::cout << text << std::flush;
 }
 
 // ---- gnuplot data and plots ---------------------------------------------------------------------
