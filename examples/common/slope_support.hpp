@@ -112,8 +112,9 @@ struct dem_settings {
   /// Steps per window of the energy failure criterion (relax_options::energy_window_steps, whose
   /// library default is 2000): a stage fails when the kinetic energy rises over 4 windows while
   /// the ratio stays above 1e-2. With 1000 a sliding wedge is called failed after 5000 steps
-  /// instead of 10000, 7-10 % of the steps of a Fig. 13 depth. Measured: every stage of Table 1
-  /// and Fig. 13 keeps its verdict, and so every critical depth (docs/REPRODUCTION.md).
+  /// instead of 10000: 5-10 % of the steps of a Fig. 13 or Figs. 7-12 depth. Measured against
+  /// 2000: the same critical depths, brackets and stage counts for all of Table 1, Fig. 13 and
+  /// the 54 points of Figs. 7-12 (docs/REPRODUCTION.md).
   long energy_window_steps = 1000;
 };
 
