@@ -106,12 +106,20 @@ public:
             last_ke_ = reset_ ? 0.0 : ke;
           }
           if (reset_) {
+            // The peak was at the previous step: back the blocks up to it (u -= dt v) and stop
+            // them there. Stopping them where they are would lose this step's displacement from
+            // the shear springs (their increment is v dt, and v would be 0 in the next step):
+            // a slip without friction, which lets a slope creep and gain energy.
             for (int q = f0; q < f1; ++q) {
               auto& k = h.kin[h.free_blocks[q]];
-              for (auto& v : k.v)
-                v = T(0);
-              for (auto& w : k.w)
-                w = T(0);
+              for (int d = 0; d < Space::dim; ++d) {
+                k.u[d] -= tdt * k.v[d];
+                k.v[d] = T(0);
+              }
+              for (int r = 0; r < Space::rot; ++r) {
+                k.th[r] -= tdt * k.w[r];
+                k.w[r] = T(0);
+              }
             }
             FDEM_OMP(barrier)
           }
