@@ -46,6 +46,8 @@ while [[ $# -gt 0 ]]; do
   shift
 done
 
+bash scripts/install_deps.sh # cmake, ninja, Eigen, Google Benchmark, gnuplot (apt-get)
+
 results="${RESULTS_DIR:-results}"
 if [[ -n "${BUILD_DIR:-}" ]]; then
   build="$BUILD_DIR"

@@ -41,6 +41,8 @@ while [[ $# -gt 0 ]]; do
   shift
 done
 
+bash scripts/install_deps.sh # cmake, ninja, Eigen, Google Benchmark, gnuplot (apt-get)
+
 benches=(bench_triad bench_setup bench_contacts bench_effects)
 if [[ -n "$only" ]]; then
   benches=("$only")
