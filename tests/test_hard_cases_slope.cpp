@@ -117,6 +117,9 @@ TEST_CASE("a slope stage that removes everything above the toe level at once", "
     report("above the toe removed", r);
     const int free_after = active_free_blocks(sm);
     INFO("free blocks " << free_before << " -> " << free_after << ", removed " << r.removed);
+    if (std::getenv("FDEM_HARD_REPORT"))
+      std::printf("  free blocks %d -> %d (%.0f %% removed)\n", free_before, free_after,
+                  100.0 * (free_before - free_after) / free_before);
     CHECK(free_before - free_after >= 0.8 * free_before); // most of the slope, in one stage
     REQUIRE(free_after > 0);
     REQUIRE(r.relax.verdict == verdict::stable);
@@ -160,6 +163,8 @@ TEST_CASE("one stage that cuts away the whole natural slope: the verdict of its 
     const auto r = fdem::run_stage(sm, st, g.height(), full, fdem::relax_options{});
     report("whole natural slope removed", r);
     INFO("removed " << r.removed << " of " << free_before << " free blocks; " << r.relax.reason);
+    if (std::getenv("FDEM_HARD_REPORT"))
+      std::printf("  removed %d of %d free blocks\n", r.removed, free_before);
     CHECK(r.removed > 0.3 * free_before);
     REQUIRE(r.relax.verdict == (weak ? verdict::failed : verdict::stable));
     CHECK(r.relax.steps < fdem::relax_options{}.max_steps);
