@@ -195,7 +195,7 @@ TEST_CASE("near-critical friction: 1e-6 rad below and above the friction angle",
     // still vibrates the slide is restarted from rest every few steps and the kinetic ratio
     // stays tiny: the verdict's resolution is then the force tolerance alone. At the default
     // 1e-5 the +1e-6 rad block is called stable (measured: 440 steps); with 1e-7, below the
-    // 1.2e-6 margin, both sides come out right (measured: 540 and 10000 steps).
+    // 1.2e-6 margin, both sides come out right (measured: 320 and 10000 steps).
     for (double d : {-1e-6, 1e-6}) {
       INFO("phi " << (d < 0 ? "-" : "+") << " 1e-6 rad");
       model2 m = block_on_base(1.0, 0.5, joint(30), phi + d);
