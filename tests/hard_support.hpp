@@ -56,6 +56,16 @@ inline Eigen::Vector3d tilted(double beta) {
   return {0.0, g * std::sin(beta), -g * std::cos(beta)};
 }
 
+using local_stepper = fdem::dynamic_relaxation<fdem::mohr_coulomb_law, fdem::local_damping>;
+
+/// A b x h block (block 1) resting on a wide fixed base (block 0) at z = 0, tilted by beta.
+inline model2 block_on_base(double b, double h, const fdem::joint_material& mat, double beta) {
+  model2 m({rect(-2.0, -1.0, b + 2.0, 0.0), rect(0.0, 0.0, b, h)}, {mat}, rho);
+  m.fix(0);
+  m.set_gravity(tilted(beta));
+  return m;
+}
+
 /// Where the state first holds a NaN or an Inf ("" when it is finite everywhere). Checked:
 /// every mutable array of the model - each block's displacement, rotation, velocity, angular
 /// velocity, centroid and stage origin (through stage_displacement), the stepper's per-block

@@ -16,19 +16,11 @@ using fdem::verdict;
 
 namespace {
 
-/// A b x h block bonded (1 MPa cohesion and tension) to a wide fixed base, tilted by beta.
-model2 bonded_block(double b, double h, double kn, double ks, double beta) {
-  model2 m({rect(-2.0, -1.0, b + 2.0, 0.0), rect(0.0, 0.0, b, h)}, {joint(40, kn, ks, 1e6, 1e6)},
-           rho);
-  m.fix(0);
-  m.set_gravity(tilted(beta));
-  return m;
-}
-
 template <class Damping> void check_incline(Damping damping) {
   one_thread single;
   const double b = 1.0, h = 0.5, beta = deg(20), kn = 1e9, ks = 0.4e9;
-  model2 m = bonded_block(b, h, kn, ks, beta);
+  // Bonded bed (1 MPa cohesion and tension): no slip, so the elastic solution is exact.
+  model2 m = block_on_base(b, h, joint(40, kn, ks, 1e6, 1e6), beta);
   fdem::dynamic_relaxation<fdem::mohr_coulomb_law, Damping> st(fdem::mohr_coulomb_law{}, damping);
   fdem::relax_options opt;
   opt.max_steps = 400000;

@@ -16,20 +16,6 @@ using namespace hard;
 using fdem::deg;
 using fdem::verdict;
 
-namespace {
-
-using local_stepper = fdem::dynamic_relaxation<fdem::mohr_coulomb_law, fdem::local_damping>;
-
-/// A b x h block resting on a wide fixed base (block 0) at z = 0, tilted by beta.
-model2 block_on_base(double b, double h, const fdem::joint_material& mat, double beta) {
-  model2 m({rect(-2.0, -1.0, b + 2.0, 0.0), rect(0.0, 0.0, b, h)}, {mat}, rho);
-  m.fix(0);
-  m.set_gravity(tilted(beta));
-  return m;
-}
-
-} // namespace
-
 TEST_CASE("a stiffness contrast of 1e6 between neighbouring contacts relaxes to the elastic "
           "solution",
           "[hard]") {

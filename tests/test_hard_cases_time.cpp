@@ -24,15 +24,6 @@ using fdem::verdict;
 
 namespace {
 
-using local_stepper = fdem::dynamic_relaxation<fdem::mohr_coulomb_law, fdem::local_damping>;
-
-model2 block_on_base(double b, double h, const fdem::joint_material& mat, double beta) {
-  model2 m({rect(-2.0, -1.0, b + 2.0, 0.0), rect(0.0, 0.0, b, h)}, {mat}, rho);
-  m.fix(0);
-  m.set_gravity(tilted(beta));
-  return m;
-}
-
 /// The exact linear dynamics of a b x h block on its bed (corner rule, linear springs): DOFs
 /// (u_y, u_z, theta); point k at (+-b/2, -h/2) from the centroid moves by
 /// (u_y + theta h/2, u_z +- theta b/2), each with springs kn b/2 (normal) and ks b/2 (shear).
