@@ -178,22 +178,29 @@ critical_depth_result find_critical_depth(slope_model<Space, T>& sm, Stepper& st
       opt.refine == critical_depth_options::march && opt.step > opt.resolution + 1e-9;
   // The last march_back + 1 stable coarse states, oldest first (march only).
   std::vector<std::pair<double, decltype(saved)>> recent{{0.0, saved}};
-  for (double d = std::min(opt.step, top); d <= top + 1e-9; d = std::min(d + opt.step, top)) {
-    if (record(stage(d))) {
-      stable = d;
-      saved = sm.model.save();
-      if (march_refine) {
-        recent.emplace_back(d, saved);
-        if (recent.size() > static_cast<std::size_t>(opt.march_back) + 1)
-          recent.erase(recent.begin());
+  // Stages every `by` from the current (stable) state at depth `stable` until the first that is
+  // not stable (sets `failed`) or the deepest stage; with `keep_recent`, stable states go to
+  // `recent` too.
+  auto advance = [&](double by, bool keep_recent) {
+    failed = -1.0;
+    for (double d = std::min(stable + by, top); d <= top + 1e-9; d = std::min(d + by, top)) {
+      if (record(stage(d))) {
+        stable = d;
+        saved = sm.model.save();
+        if (keep_recent) {
+          recent.emplace_back(d, saved);
+          if (recent.size() > static_cast<std::size_t>(opt.march_back) + 1)
+            recent.erase(recent.begin());
+        }
+      } else {
+        failed = d;
+        res.failure = res.history.back().relax;
+        return;
       }
-    } else {
-      failed = d;
-      res.failure = res.history.back().relax;
-      break;
+      if (d >= top) return;
     }
-    if (d >= top) break;
-  }
+  };
+  advance(opt.step, march_refine);
   if (failed < 0) {
     res.depth = stable;
     res.failed_depth = stable;
@@ -206,24 +213,13 @@ critical_depth_result find_critical_depth(slope_model<Space, T>& sm, Stepper& st
     stable = recent.front().first;
     sm.model.restore(recent.front().second);
     saved = recent.front().second;
-    failed = -1.0;
-    for (double d = std::min(stable + opt.resolution, top); d <= top + 1e-9;
-         d = std::min(d + opt.resolution, top)) {
-      if (record(stage(d))) {
-        stable = d;
-        saved = sm.model.save();
-      } else {
-        failed = d;
-        res.failure = res.history.back().relax;
-        break;
-      }
-      if (d >= top) break;
-    }
+    const double march_from = stable;
+    advance(opt.resolution, false);
     if (failed < 0) {
       res.depth = stable;
       res.failed_depth = stable;
       res.reason = "no failure up to the deepest stage (" + std::to_string(top) +
-                   " m) when marching from " + std::to_string(recent.front().first) + " m";
+                   " m) when marching from " + std::to_string(march_from) + " m";
       return finish();
     }
   }
