@@ -9,6 +9,7 @@
 #include "fdem/excavation/staged.hpp"
 #include "fdem/integrate/density_scaling.hpp"
 #include "fdem/lem/polygon_wedge.hpp"
+#include "fdem/scene/presets.hpp"
 #include "fdem/sweep/sweep.hpp"
 
 #include <algorithm>
@@ -74,65 +75,26 @@ inline double number(const std::string& option, const std::string& text) {
 
 // ---- scenes and DEM settings --------------------------------------------------------------------
 
-constexpr double unit_weight = 26.46e3; ///< gamma [N/m^3], Sect. 4.1
+constexpr double unit_weight = fdem::presets::unit_weight; ///< gamma [N/m^3], Sect. 4.1
 
-/// The paper's joint (Sect. 4.1: phi 30 deg, sigma_t 0.6 MPa; MODEL.md stiffnesses) with the
-/// given cohesion [MPa], friction angle [deg] and tensile strength [MPa].
-inline fdem::joint_material joint(double c_mpa, double phi_deg = 30, double sigma_t_mpa = 0.6) {
-  fdem::joint_material j = fdem::paper_joint();
-  j.cohesion = c_mpa * 1e6;
-  j.friction_angle = fdem::deg(phi_deg);
-  j.tensile_strength = sigma_t_mpa * 1e6;
-  return j;
-}
+/// The paper's joint with the given cohesion [MPa], friction angle [deg] and tensile strength
+/// [MPa] (fdem::presets::joint).
+using fdem::presets::joint;
 
 /// The LEM strength of a joint.
 inline fdem::lem::joint_strength strength(const fdem::joint_material& j) {
   return {j.cohesion, j.friction_angle};
 }
 
-/// How the slope examples build their models: boundary cells clipped to the section (smooth
-/// natural face, crest and bottom: the sliding plane meets the face where the LEM's does), the
-/// clipped slivers density-scaled to the median block's time step.
-struct dem_settings {
-  bool clip = true;
-  bool density_scaling = true;
-  double step = 4.0;       ///< coarse depth step of the critical-depth search [m]
-  double resolution = 1.0; ///< final bracket width [m]
-  /// Refine by marching at the resolution from `march_back` coarse stages before the last
-  /// stable one (finds the failure windows a coarse step jumps over; see docs/REPRODUCTION.md),
-  /// or bisect. Three stages back (12 m) the slope is still elastic, so the march retraces the
-  /// progressive excavation's path where slip begins.
-  bool march = true;
-  int march_back = 3;
-  double spacing = 2.0; ///< joint spacing of every set [m] (the paper's 2 m)
-  /// Shift of the set-1 planes normal to themselves, as a fraction of the spacing, from the
-  /// default position (a plane through the toe): where the planes cross the cut's floor.
-  double set1_shift = 0.0;
-  /// Steps per window of the energy failure criterion (relax_options::energy_window_steps, whose
-  /// library default is 2000): a stage fails when the kinetic energy rises over 4 windows while
-  /// the ratio stays above 1e-2. With 1000 a sliding wedge is called failed after 5000 steps
-  /// instead of 10000: 5-10 % of the steps of a Fig. 13 or Figs. 7-12 depth. Measured against
-  /// 2000: the same critical depths, brackets and stage counts for all of Table 1, Fig. 13 and
-  /// the 54 points of Figs. 7-12 (docs/REPRODUCTION.md).
-  long energy_window_steps = 1000;
-};
+/// How the slope examples build and search their models (the library's presets use the same).
+using dem_settings = fdem::presets::dem_settings;
 
 /// A slope at joint inclination theta [deg] whose first `joint_sets` sets (in the order of
-/// Sect. 3.1) are `j` and the others the paper's intact rock.
+/// Sect. 3.1) are `j` and the others the paper's intact rock (fdem::presets::slope).
 inline fdem::slope_scene scene(const fdem::slope_geometry& g, double theta_deg,
                                const fdem::joint_material& j, int joint_sets,
                                const dem_settings& d = {}) {
-  fdem::slope_scene s;
-  s.geometry = g;
-  s.theta = fdem::deg(theta_deg);
-  for (int k = 0; k < 3; ++k)
-    s.materials[static_cast<std::size_t>(k)] = k < joint_sets ? j : fdem::paper_intact_rock();
-  s.unit_weight = unit_weight;
-  s.clip = d.clip;
-  s.spacing = {d.spacing, d.spacing, d.spacing};
-  if (d.set1_shift != 0) s.offsets[0] = s.joint_sets()[0].offset + d.set1_shift * d.spacing;
-  return s;
+  return fdem::presets::slope(g, theta_deg, j, joint_sets, d);
 }
 
 using stepper = fdem::dynamic_relaxation<fdem::mohr_coulomb_law, fdem::local_damping>;

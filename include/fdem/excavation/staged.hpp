@@ -4,7 +4,9 @@
 #pragma once
 
 #include "fdem/excavation/procedure.hpp"
+#include "fdem/excavation/scene_plan.hpp"
 #include "fdem/integrate/relax.hpp"
+#include "fdem/scene/build.hpp"
 #include "fdem/scene/slope.hpp"
 
 #include <chrono>
@@ -23,18 +25,30 @@ struct stage_record {
   double monitor_displacement = 0; ///< total displacement of the monitored block [m], if any
 };
 
-/// Removes the active blocks whose centroid lies in `region`; returns how many.
-template <class Space, class T> int excavate(slope_model<Space, T>& sm, const cut& region) {
-  // A NaN bound would make contains() false everywhere: a stage that silently removes nothing.
-  detail::require(!std::isnan(region.y_face), "cut y_face [m]", region.y_face, "must not be NaN");
-  detail::require(!std::isnan(region.z_floor), "cut z_floor [m]", region.z_floor,
-                  "must not be NaN");
+namespace detail {
+template <class SM, class Region> int remove_in(SM& sm, const Region& region) {
   std::vector<int> out;
   for (int b = 0; b < sm.model.num_blocks(); ++b)
     if (sm.model.is_active(b) && region.contains(sm.section_centroid[static_cast<std::size_t>(b)]))
       out.push_back(b);
   if (!out.empty()) sm.model.remove(out);
   return static_cast<int>(out.size());
+}
+} // namespace detail
+
+/// Removes the active blocks whose centroid lies in `region`; returns how many. `SM` is a
+/// slope_model or a scene_model (its `model` and `section_centroid`).
+template <class SM> int excavate(SM& sm, const cut& region) {
+  // A NaN bound would make contains() false everywhere: a stage that silently removes nothing.
+  detail::require(!std::isnan(region.y_face), "cut y_face [m]", region.y_face, "must not be NaN");
+  detail::require(!std::isnan(region.z_floor), "cut z_floor [m]", region.z_floor,
+                  "must not be NaN");
+  return detail::remove_in(sm, region);
+}
+template <class SM> int excavate(SM& sm, const stage_region& region) {
+  detail::require(!std::isnan(region.box.y_face) && !std::isnan(region.box.z_floor),
+                  "stage region cut bounds [m]", region.box.y_face, "must not be NaN");
+  return detail::remove_in(sm, region);
 }
 
 /// Relaxation defaults for slope stages: the failure distance is 10 % of the smallest spacing
@@ -44,10 +58,15 @@ inline relax_options slope_relax_defaults(const slope_scene& s, relax_options op
     opt.failure_distance = 0.1 * std::min({s.spacing[0], s.spacing[1], s.spacing[2]});
   return opt;
 }
+/// The same for a general scene: a tenth of its smallest spacing.
+inline relax_options slope_relax_defaults(const scene& s, relax_options opt = {}) {
+  if (opt.failure_distance == 0.0) opt.failure_distance = 0.1 * min_spacing(s);
+  return opt;
+}
 
-/// One stage: excavate `region`, start the stage, relax.
-template <class Space, class T, class Stepper>
-stage_record run_stage(slope_model<Space, T>& sm, Stepper& st, double depth, const cut& region,
+/// One stage: excavate `region` (a cut or a stage_region), start the stage, relax.
+template <class SM, class Stepper, class Region>
+stage_record run_stage(SM& sm, Stepper& st, double depth, const Region& region,
                        const relax_options& opt, int monitor = -1) {
   detail::require(monitor >= -1 && monitor < sm.model.num_blocks(), "stage monitor block", monitor,
                   "must be -1 (none) or a block index of the model");
@@ -62,10 +81,10 @@ stage_record run_stage(slope_model<Space, T>& sm, Stepper& st, double depth, con
 
 /// Runs a plan stage by stage (after relaxing the unexcavated slope under gravity, recorded as
 /// depth 0); stops after the first stage that is not stable when `stop_at_failure`.
-template <class Space, class T, class Stepper>
-std::vector<stage_record> run_plan(slope_model<Space, T>& sm, Stepper& st,
-                                   const excavation_plan& plan, const relax_options& opt = {},
-                                   int monitor = -1, bool stop_at_failure = true) {
+template <class SM, class Stepper, class Plan>
+std::vector<stage_record> run_plan(SM& sm, Stepper& st, const Plan& plan,
+                                   const relax_options& opt = {}, int monitor = -1,
+                                   bool stop_at_failure = true) {
   std::vector<stage_record> out;
   out.push_back(run_stage(sm, st, 0.0, cut{-1e300, 1e300}, opt, monitor));
   if (out.back().relax.verdict != verdict::stable && stop_at_failure) return out;
@@ -121,21 +140,43 @@ struct critical_depth_result {
   relax_result failure;              ///< the failed stage that closed the bracket
 };
 
+namespace detail {
+/// The deepest stage and the region of a stage: from the options' procedure on a slope model,
+/// from the scene's excavation on a scene model (critical_depth_options::procedure unused).
+template <class Space, class T>
+double deepest_stage(const slope_model<Space, T>& sm, const critical_depth_options& opt) {
+  return opt.procedure.max_depth(sm.scene.geometry);
+}
+template <class Space, class T>
+cut stage_region_at(const slope_model<Space, T>& sm, const critical_depth_options& opt,
+                    double depth) {
+  return opt.procedure.at(sm.scene.geometry, depth);
+}
+template <class Space, class T>
+double deepest_stage(const scene_model<Space, T>& sm, const critical_depth_options&) {
+  return excavation_max_depth(sm.scene);
+}
+template <class Space, class T>
+stage_region stage_region_at(const scene_model<Space, T>& sm, const critical_depth_options&,
+                             double depth) {
+  return excavation_region(sm.scene, depth);
+}
+} // namespace detail
+
 /// Excavates stage by stage until the first stage that is not stable, then refines the bracket
 /// [last stable, first failed] until it is no wider than the resolution: by bisection, each
 /// trial restarting from the last stable state, or by marching (critical_depth_options::refine).
 /// A stage that removes no block is stable by construction.
-template <class Space, class T, class Stepper>
-critical_depth_result find_critical_depth(slope_model<Space, T>& sm, Stepper& st,
+template <class SM, class Stepper>
+critical_depth_result find_critical_depth(SM& sm, Stepper& st,
                                           const critical_depth_options& opt = {}) {
   opt.validate();
   const auto t0 = std::chrono::steady_clock::now();
-  const auto& g = sm.scene.geometry;
-  const double top = opt.max_depth > 0 ? std::min(opt.max_depth, opt.procedure.max_depth(g))
-                                       : opt.procedure.max_depth(g);
+  const double deepest = detail::deepest_stage(sm, opt);
+  const double top = opt.max_depth > 0 ? std::min(opt.max_depth, deepest) : deepest;
   // A procedure that cannot reach its own deepest stage (say a horizontal-layer final depth of
   // 0 or beyond the slope) is refused now, not after the depth-0 relaxation has run.
-  opt.procedure.at(g, top);
+  detail::stage_region_at(sm, opt, top);
   detail::require(top / opt.step <= max_excavation_stages, "critical depth step [m]", opt.step,
                   "gives more than 1e5 coarse stages (max_excavation_stages)");
   detail::require(opt.refine != critical_depth_options::march ||
@@ -152,7 +193,8 @@ critical_depth_result find_critical_depth(slope_model<Space, T>& sm, Stepper& st
     return res.history.back().relax.verdict == verdict::stable;
   };
   auto stage = [&](double depth) {
-    return run_stage(sm, st, depth, opt.procedure.at(g, depth), opt.relax, opt.monitor);
+    return run_stage(sm, st, depth, detail::stage_region_at(sm, opt, depth), opt.relax,
+                     opt.monitor);
   };
   auto finish = [&]() {
     res.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

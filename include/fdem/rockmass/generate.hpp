@@ -88,8 +88,9 @@ inline void check_block_budget(double estimate, std::size_t max_blocks, double b
   }
 }
 
-/// Index range of a set's slabs that can meet the points `pts` (projected on its normal).
-template <class Points> std::array<long, 2> slab_range(const joint_set& s, const Points& pts) {
+/// The range of n . p - offset over the points `pts` for a set's normal n.
+template <class Points>
+std::array<double, 2> plane_distance_range(const joint_set& s, const Points& pts) {
   const Eigen::Vector3d n = s.normal();
   double lo = 1e300, hi = -1e300;
   for (const auto& p : pts) {
@@ -97,6 +98,12 @@ template <class Points> std::array<long, 2> slab_range(const joint_set& s, const
     lo = std::min(lo, d);
     hi = std::max(hi, d);
   }
+  return {lo, hi};
+}
+
+/// Index range of a set's slabs that can meet the points `pts` (projected on its normal).
+template <class Points> std::array<long, 2> slab_range(const joint_set& s, const Points& pts) {
+  const auto [lo, hi] = plane_distance_range(s, pts);
   return {static_cast<long>(std::floor(lo / s.spacing)) - 1,
           static_cast<long>(std::ceil(hi / s.spacing)) + 1};
 }

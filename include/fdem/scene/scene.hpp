@@ -11,7 +11,7 @@
 #include "fdem/integrate/relax.hpp"
 #include "fdem/rockmass/joint_set.hpp"
 #include "fdem/rockmass/material.hpp"
-#include "fdem/scene/slope.hpp"
+#include "fdem/scene/slope_geometry.hpp"
 
 #include <Eigen/Core>
 
