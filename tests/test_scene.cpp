@@ -518,3 +518,57 @@ TEST_CASE("Bad scenes are refused naming the field", "[scene][bad]") {
   CHECK(msg.find("blocks, above the limit") != std::string::npos);
   CHECK(msg.find("GiB needed") != std::string::npos);
 }
+
+TEST_CASE("The estimate before cutting is of the order of the blocks cut", "[scene][budget]") {
+  // The estimate guards memory: it must not be far below the real count (a model the budget
+  // let through would not fit) nor far above (a model refused that would fit). Within a factor
+  // 2 either way on the lattice and on the general path, 2D and 3D.
+  auto check = [](const scene& s) {
+    const auto e = estimate_scene(s);
+    const double n =
+        e.plane_strain ? static_cast<double>(build_scene_model<plane_strain>(s).model.num_blocks())
+                       : static_cast<double>(build_scene_model<space_3d>(s).model.num_blocks());
+    INFO(s.name << ": estimate " << e.blocks << ", cut " << n);
+    CHECK(e.blocks > 0.5 * n);
+    CHECK(e.blocks < 2.0 * n);
+  };
+  check(presets::sect41());
+  check(presets::benched_four_sets());
+  check(presets::wedge_3d());
+  scene s = base_scene();
+  s.name = "benched 2D";
+  check(s);
+}
+
+TEST_CASE("Random persistence: the seed gives the layout, bit for bit", "[scene][persistence]") {
+  scene s = base_scene();
+  s.sets[0].persistence.fraction = 0.5;
+  s.sets[0].persistence.trace_length = 2;
+  s.sets[0].persistence.layout = persistence_spec::random;
+  auto a = build_scene_model<plane_strain>(s);
+  auto b = build_scene_model<plane_strain>(s);
+  require_same_model(a.model, b.model, a.section_centroid, b.section_centroid);
+  s.sets[0].persistence.seed = 2;
+  auto c = build_scene_model<plane_strain>(s);
+  int differing = 0;
+  for (int i = 0; i < std::min(a.model.num_blocks(), c.model.num_blocks()); ++i)
+    differing += !same_shape(a.model.shape(i), c.model.shape(i));
+  CHECK(differing > 0);
+}
+
+TEST_CASE("The shipped 3D scenes build: the benched cut is not uniform along x", "[scene][cut]") {
+  const scene benched = presets::benched_four_sets();
+  CHECK_FALSE(runs_plane_strain(benched));
+  auto sm = build_scene_model<space_3d>(benched);
+  CHECK_FALSE(sm.lattice);
+  // Tolerance: slivers below 5 % of the median piece are dropped; they are a small part of it.
+  double v = 0;
+  for (int b = 0; b < sm.model.num_blocks(); ++b)
+    v += sm.model.measure(b);
+  const double full = geometry::signed_area(benched.section) * benched.length_x;
+  CHECK(v <= full * (1 + 1e-9));
+  CHECK(v > 0.98 * full);
+  const scene wedge = presets::wedge_3d();
+  CHECK_FALSE(runs_plane_strain(wedge));
+  CHECK(build_scene_model<space_3d>(wedge).model.num_contacts() > 0);
+}

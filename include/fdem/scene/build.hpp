@@ -84,6 +84,33 @@ template <class Space> scene_blocks<Space> generate_scene_blocks(const scene& s)
   return out;
 }
 
+/// What a scene would cost, before anything is cut: the space it runs in, which cutter, and
+/// the block count the memory budget is checked against (an estimate: the lattice's cells
+/// over the domain, or the plane arrangement's pieces, with 10 % margin) and its bytes.
+struct scene_estimate {
+  bool plane_strain = true;
+  bool lattice = false;
+  double blocks = 0;
+  double bytes = 0;
+};
+
+inline scene_estimate estimate_scene(const scene& s) {
+  validate(s);
+  scene_estimate e;
+  e.plane_strain = runs_plane_strain(s);
+  e.lattice = lattice_scene(s, e.plane_strain);
+  const auto sets = scene_joint_sets(s);
+  const prism_domain domain{s.section, s.length_x};
+  std::vector<std::size_t> cutting;
+  for (std::size_t k = 0; k < sets.size(); ++k)
+    if (!e.plane_strain || !detail::normal_to_x(sets[k])) cutting.push_back(k);
+  const std::size_t pieces = s.clip ? convex_pieces(s.section, 0).size() : 1;
+  e.blocks = detail::estimated_pieces(sets, cutting, domain, !e.plane_strain, pieces);
+  e.bytes = e.blocks * (e.plane_strain ? detail::bytes_per_block<plane_strain>()
+                                       : detail::bytes_per_block<space_3d>());
+  return e;
+}
+
 namespace detail {
 
 /// Sides a whole lattice cell (every face a joint face) rests on without touching: its

@@ -177,17 +177,19 @@ inline scene benched_four_sets() {
   return with_coarse_search(s);
 }
 
-/// A 3D wedge beyond the paper: two joint sets dipping 50 and 55 deg with dip directions 40 deg
-/// either side of the face's (270 deg), their intersection line plunging out of a 70 deg face;
-/// a flat set bounds the blocks below. 20 m high face, 24 m along x.
+/// A 3D wedge beyond the paper: two joint sets dipping 55 deg with dip directions 40 deg either
+/// side of the face's (270 deg), so that their intersection line plunges 47 deg toward the face;
+/// a flat set of intact rock bounds the blocks below. The natural slope (35 deg, 20 m high)
+/// is flatter than the plunge, so no wedge daylights before the excavation; the vertical cut
+/// exposes the intersection lines and the wedges slide out of it along them.
 inline scene wedge_3d() {
   scene s;
   s.name = "wedge_3d";
-  const double run = 20 / std::tan(deg(70));
-  s.section = {{0, 0}, {30, 0}, {30, 25}, {run, 25}, {0, 5}};
+  const double run = 20 / std::tan(deg(35));
+  s.section = {{0, 0}, {run + 10, 0}, {run + 10, 25}, {run, 25}, {0, 5}};
   s.length_x = 24;
-  const auto j = joint(0.02, 30, 0.05);
-  s.sets = {joint_set_deg("left", 50, 230, 4.0, j), joint_set_deg("right", 55, 310, 4.0, j),
+  const auto j = joint(0.03, 30, 0.05);
+  s.sets = {joint_set_deg("left", 55, 230, 4.0, j), joint_set_deg("right", 55, 310, 4.0, j),
             joint_set_deg("flat", 0, 270, 5.0, paper_intact_rock())};
   return with_coarse_search(s);
 }
