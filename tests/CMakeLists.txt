@@ -44,7 +44,50 @@ fdem_add_test(test_strength test_strength.cpp)
 fdem_add_test(test_plane_strain_vs_3d test_plane_strain_vs_3d.cpp)
 fdem_add_test(test_determinism test_determinism.cpp)
 fdem_add_test(test_slope test_slope.cpp)
+fdem_add_test(test_vtk test_vtk.cpp)
 # ---- end of test executables -------------------------------------------------------------------
+
+# ---- VTK files read by VTK ---------------------------------------------------------------------
+# write_vtk_cases writes the files of small scenes and a manifest of what they must hold (from the
+# model's API); check_vtk.py loads every one with VTK's own XML readers and compares. VTK comes
+# from Python (Debian python3-vtk9, installed by scripts/install_deps.sh): without it configure
+# fails, since a test that VTK cannot run would prove nothing.
+set(FDEM_PYTHON_VTK "" CACHE FILEPATH
+    "Python 3 with VTK's bindings (python3-vtk9) for the VTK reader test; empty = search")
+set(_fdem_vtk_probe "from vtkmodules.vtkIOXML import vtkXMLUnstructuredGridReader")
+if(FDEM_PYTHON_VTK)
+  set(_fdem_python_candidates ${FDEM_PYTHON_VTK})
+else()
+  find_package(Python3 COMPONENTS Interpreter QUIET)
+  # pyenv and virtual environments shadow the system python3 that python3-vtk9 installs into.
+  set(_fdem_python_candidates ${Python3_EXECUTABLE} /usr/bin/python3)
+endif()
+set(_fdem_python_vtk "")
+foreach(_py IN LISTS _fdem_python_candidates)
+  execute_process(COMMAND ${_py} -c "${_fdem_vtk_probe}" RESULT_VARIABLE _rc OUTPUT_QUIET
+                  ERROR_QUIET)
+  if(_rc EQUAL 0)
+    set(_fdem_python_vtk ${_py})
+    break()
+  endif()
+endforeach()
+if(NOT _fdem_python_vtk)
+  message(FATAL_ERROR "fdem: the VTK reader test needs Python 3 with VTK (Debian: python3-vtk9; "
+          "bash scripts/install_deps.sh installs it). Tried: ${_fdem_python_candidates}. Set "
+          "FDEM_PYTHON_VTK to an interpreter that can run: ${_fdem_vtk_probe}")
+endif()
+message(STATUS "fdem: VTK reader test uses ${_fdem_python_vtk}")
+add_executable(write_vtk_cases vtk/write_vtk_cases.cpp)
+target_link_libraries(write_vtk_cases PRIVATE fdem::fdem)
+fdem_target_warnings(write_vtk_cases)
+fdem_target_native(write_vtk_cases)
+add_test(NAME vtk_write_cases
+  COMMAND write_vtk_cases ${CMAKE_CURRENT_BINARY_DIR}/vtk_cases)
+add_test(NAME vtk_read_with_vtk
+  COMMAND ${_fdem_python_vtk} ${CMAKE_CURRENT_SOURCE_DIR}/vtk/check_vtk.py
+          ${CMAKE_CURRENT_BINARY_DIR}/vtk_cases)
+set_tests_properties(vtk_write_cases PROPERTIES FIXTURES_SETUP fdem_vtk_cases TIMEOUT 300)
+set_tests_properties(vtk_read_with_vtk PROPERTIES FIXTURES_REQUIRED fdem_vtk_cases TIMEOUT 300)
 
 # ---- downstream consumers ----------------------------------------------------------------------
 # Both configure, build and run tests/downstream against this fdem: once through an install of

@@ -127,6 +127,16 @@ public:
   }
   double point_area(int c, int k) const { return static_cast<double>(area_[idx(c) * P + idx(k)]); }
   std::uint8_t point_flags(int c, int k) const { return flags_[idx(c) * P + idx(k)]; }
+  /// First in-plane tangent of contact c (3D; the second is normal x tangent).
+  Eigen::Vector3d contact_tangent(int c) const {
+    static_assert(D == 3, "plane strain contacts have one tangent, (n_z, -n_y)");
+    return vec_at(tangent_, c);
+  }
+  /// Stored shear force component q [N, or N/m in plane strain] of lump point k of contact c on
+  /// block j, along the patch tangent q (plane strain: (n_z, -n_y); 3D: tangent, normal x tangent).
+  double point_shear_force(int c, int k, int q = 0) const {
+    return static_cast<double>(fs_[(idx(c) * P + idx(k)) * NS + idx(q)]);
+  }
   bool contact_active(int c) const {
     return active_[idx(ci_[idx(c)])] && active_[idx(cj_[idx(c)])];
   }
