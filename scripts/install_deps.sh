@@ -1,12 +1,14 @@
 #!/usr/bin/env bash
 # Installs what fdem needs to build and test on Debian 12, skipping packages already present.
 #   bash scripts/install_deps.sh          # g++ cmake ninja-build pkg-config libeigen3-dev catch2
-#                                         # libbenchmark-dev gnuplot-nox
+#                                         # libbenchmark-dev gnuplot-nox python3-vtk9
 #   bash scripts/install_deps.sh --tsan   # also clang and libomp-dev (for the tsan preset)
 # Runs apt-get update only when something is missing. Works as root, or through sudo if present.
 set -euo pipefail
 
-packages=(g++ cmake ninja-build pkg-config libeigen3-dev catch2 libbenchmark-dev gnuplot-nox)
+# python3-vtk9: the VTK reader test (tests/vtk/check_vtk.py) reads fdem's VTK files with VTK.
+packages=(g++ cmake ninja-build pkg-config libeigen3-dev catch2 libbenchmark-dev gnuplot-nox
+  python3-vtk9)
 for arg in "$@"; do
   case "$arg" in
     --tsan) packages+=(clang libomp-dev) ;;
