@@ -11,6 +11,7 @@
 
 #include <algorithm>
 #include <iostream>
+#include <optional>
 #include <sstream>
 
 using namespace fdem;
@@ -53,8 +54,9 @@ case_outcome run_case(const tilt_slope& s, bool fresh) {
   long fs = 0;
   if (fresh && r.failed) {
     auto m2 = build_tilt_model(s);
-    f = bisect_failure_angle(st, m2, r.failure_angle - 2 * opt.coarse_step,
-                             r.failure_angle + 2 * opt.coarse_step, opt, &fs);
+    // A bracket 0.5 deg wider than the march's on each side: four bisections to 0.1 deg.
+    f = bisect_failure_angle(st, m2, r.last_stable - 0.5 * opt.coarse_step,
+                             r.failure_angle + 0.5 * opt.coarse_step, opt, &fs);
   }
   return {std::move(r), f, fs, std::move(m)};
 }
@@ -114,51 +116,136 @@ void plot_case(const case_outcome& o, const tilt_slope& s, const std::string& ba
   example::gnuplot(base + ".gp", gp.str());
 }
 
+/// A run of the sensitivity table: one case with one choice changed.
+struct variant {
+  int case_number;
+  std::string knob, value;
+  tilt_slope slope;
+};
+
+/// The choices the paper does not pin down (docs/TILT.md), each changed alone from the preset.
+std::vector<variant> sensitivity_variants() {
+  std::vector<variant> v;
+  for (int c = 1; c <= 5; ++c) {
+    const auto base = paper_tilt_case(c);
+    for (const double h : {0.4, 0.6}) {
+      auto s = base;
+      s.height = h;
+      v.push_back({c, "height_m", example::fixed(h, 1), s});
+    }
+    const bool stepped_big = c == 2 || c == 5;
+    // Shorter and longer slopes (more columns); a staircase of five big layers needs 0.5 m.
+    for (const double l : {stepped_big ? 0.5 : 0.4, 0.8}) {
+      auto s = base;
+      s.front.length = l;
+      v.push_back({c, "front_length_m", example::fixed(l, 1), s});
+    }
+    if (base.front.joints == tilt_joints::stepped) {
+      auto s = base;
+      s.front.front = tilt_front::flush;
+      v.push_back({c, "front_shape", "flush", s});
+    }
+    auto s = base;
+    s.interface.normal_stiffness = 10e9;
+    s.interface.shear_stiffness = 4e9;
+    v.push_back({c, "kn_gpa_per_m", "10", s});
+  }
+  for (const double l : {0.15, 0.45}) {
+    auto s = paper_tilt_case(5);
+    s.back->length = l;
+    v.push_back({5, "back_length_m", example::fixed(l, 2), s});
+  }
+  auto s = paper_tilt_case(5);
+  s.back->block_length = s.back->block_height = medium_block().length;
+  v.push_back({5, "back_blocks", "medium 0.1", s});
+  return v;
+}
+
 } // namespace
 
 int main(int argc, char** argv) try {
   const example::stopwatch clock;
-  std::string sens_text;
+  std::string sens_text, parallel_text = "across";
   const auto opt = example::parse_with(
       argc, argv, "table4",
       {{"--sensitivity", "1 = also run the geometry sensitivity table (default 1; 0 with --quick)",
-        &sens_text}});
+        &sens_text},
+       {"--parallel", example::parallel_help(), &parallel_text}});
   example::apply_threads(opt);
+  const bool sensitivity =
+      sens_text.empty() ? !opt.quick : example::number("--sensitivity", sens_text) != 0;
   const std::string dir = opt.out;
+  const auto variants = sensitivity ? sensitivity_variants() : std::vector<variant>{};
+  // Jobs 0-4: the five cases with their fresh bisections; then the sensitivity runs.
+  const std::size_t n = 5 + variants.size();
+  std::vector<std::optional<case_outcome>> outcome(n);
+  std::vector<double> cost(n, 1.0);
+  for (std::size_t i = 0; i < 5; ++i)
+    cost[i] = 4.0;
+  const auto mode = example::run_jobs(n, cost, parallel_text, [&](std::size_t i) {
+    const bool main_case = i < 5;
+    const auto s = main_case ? paper_tilt_case(static_cast<int>(i) + 1) : variants[i - 5].slope;
+    outcome[i].emplace(run_case(s, main_case));
+    if (main_case) {
+      const auto& o = *outcome[i];
+      example::say("case " + std::to_string(i + 1) + ": failed at " +
+                   example::fixed(o.march.failure_angle * to_deg, 1) + " deg (" + o.march.reason +
+                   "), " + to_string(o.march.kinematics.mode) + ", " +
+                   std::to_string(o.march.steps) + " steps over " +
+                   std::to_string(o.march.stages.size()) + " angles; fresh bisection " +
+                   example::fixed(o.fresh * to_deg, 1) + " deg (" + std::to_string(o.fresh_steps) +
+                   " steps)\n");
+    }
+  });
   example::csv out("case,exp_min_deg,exp_max_deg,dem_paper_deg,lem_deg,fdem_deg,mode");
   example::text_table t;
-  t.head = {"case", "experiment (deg)", "paper DEM", "LEM", "fdem (deg)", "fresh bisection",
-            "mode", "paper mode",       "in range"};
+  t.head = {"case", "experiment (deg)", "paper DEM",        "LEM", "fdem (deg)", "fresh bisection",
+            "mode", "paper mode",       "against the range"};
   for (int c = 1; c <= 5; ++c) {
-    const auto s = paper_tilt_case(c);
-    auto o = run_case(s, true);
+    const auto& o = *outcome[static_cast<std::size_t>(c - 1)];
     const auto& p = paper[c - 1];
     const double f = o.march.failure_angle * to_deg;
-    const std::string mode = to_string(o.march.kinematics.mode);
-    out.row(c, p.exp_min, p.exp_max, p.dem, p.lem, example::fixed(f, 1), mode);
+    const std::string md = to_string(o.march.kinematics.mode);
+    out.row(c, p.exp_min, p.exp_max, p.dem, p.lem, example::fixed(f, 1), md);
     const bool in = f >= p.exp_min - 1e-9 && f <= p.exp_max + 1e-9;
     std::ostringstream range;
     range << p.exp_min << "-" << p.exp_max;
     t.add({std::to_string(c), range.str(), example::fixed(p.dem, 1), example::fixed(p.lem, 0),
-           example::fixed(f, 1), example::fixed(o.fresh * to_deg, 1), mode, p.mode,
-           in ? "yes"
+           example::fixed(f, 1), example::fixed(o.fresh * to_deg, 1), md, p.mode,
+           in ? "inside"
               : (f < p.exp_min ? "below by " + example::fixed(p.exp_min - f, 2)
                                : "above by " + example::fixed(f - p.exp_max, 2))});
-    std::cout << "case " << c << ": failed at " << example::fixed(f, 1) << " deg ("
-              << o.march.reason << "), " << mode << ", " << o.march.steps << " steps, "
-              << o.march.stages.size() << " angles; fresh bisection "
-              << example::fixed(o.fresh * to_deg, 1) << " deg (" << o.fresh_steps
-              << " steps); t = " << example::fixed(clock.seconds(), 1) << " s\n";
-    plot_case(o, s, dir + "/fig15_case" + std::to_string(c),
+    plot_case(o, paper_tilt_case(c), dir + "/fig15_case" + std::to_string(c),
               "Case " + std::to_string(c) + " at failure, beta " + example::fixed(f, 1) +
-                  " deg: " + mode + " (displacements x5)");
+                  " deg: " + md + " (displacements x5)");
   }
   out.write(dir + "/table4.csv");
-  std::cout << "\nTable 4: failure angles of the tilt-table slopes (plane strain, 0.5 m high)\n";
+  std::cout << "\nTable 4: failure angles of the tilt-table slopes (plane strain, 0.5 m high, "
+               "0.6 m long; first failed angle of a 0.1 deg march)\n";
   t.print();
-  std::cout << "CSV " << dir << "/table4.csv, plots " << dir << "/fig15_case*.png\n"
-            << "wall time: " << clock.seconds() << " s\n";
-  (void)sens_text;
+  if (sensitivity) {
+    example::csv sens("case,knob,value,fdem_deg,base_deg,change_deg,mode");
+    example::text_table ts;
+    ts.head = {"case", "choice", "value", "fdem (deg)", "change (deg)", "mode"};
+    for (std::size_t i = 5; i < n; ++i) {
+      const auto& v = variants[i - 5];
+      const auto& o = outcome[i]->march;
+      const double f = o.failed ? o.failure_angle * to_deg : NAN;
+      const double base =
+          outcome[static_cast<std::size_t>(v.case_number - 1)]->march.failure_angle * to_deg;
+      const std::string md = to_string(o.kinematics.mode);
+      sens.row(v.case_number, v.knob, v.value, example::fixed(f, 1), example::fixed(base, 1),
+               example::fixed(f - base, 1), md);
+      ts.add({std::to_string(v.case_number), v.knob, v.value, example::fixed(f, 1),
+              (f >= base ? "+" : "") + example::fixed(f - base, 1), md});
+    }
+    sens.write(dir + "/table4_sensitivity.csv");
+    std::cout << "\nSensitivity: each choice changed alone from the preset (docs/TILT.md)\n";
+    ts.print();
+  }
+  std::cout << "CSV " << dir << "/table4.csv" << (sensitivity ? ", table4_sensitivity.csv" : "")
+            << ", plots " << dir << "/fig15_case*.png\njobs: " << fdem::sweep::to_string(mode)
+            << "; wall time: " << clock.seconds() << " s\n";
   return 0;
 } catch (const std::exception& e) {
   std::cerr << "table4: " << e.what() << "\n";

@@ -28,14 +28,16 @@ enum class tilt_joints {
 };
 
 /// The front of a stepped part: every layer set back by half a block from the one below (a
-/// staircase), or every other layer set back (a zig-zag front).
-enum class tilt_front { staircase, alternate };
+/// staircase), or vertical, every other layer starting with a half block (as a bricklayer ends a
+/// wall). Layers offset without the half blocks would leave every other front block resting on
+/// half its base, at the limit of toppling on a level table.
+enum class tilt_front { staircase, flush };
 
 inline const char* to_string(tilt_joints j) {
   return j == tilt_joints::persistent ? "persistent" : "stepped";
 }
 inline const char* to_string(tilt_front f) {
-  return f == tilt_front::staircase ? "staircase" : "alternate";
+  return f == tilt_front::staircase ? "staircase" : "flush";
 }
 
 /// A part of a slope: layers of equal rectangular blocks over a base length along y. A stepped
@@ -111,11 +113,16 @@ inline void check_part(const tilt_part& p, const char* which, double height) {
   whole_count((w + ".length [m]").c_str(), p.length, half);
 }
 
-/// Layer k's start along y (relative to the part's front) for a part.
+/// Layer k's front along y, relative to the part's front (a staircase sets layers back).
 inline double layer_start(const tilt_part& p, int k) {
-  if (p.joints == tilt_joints::persistent) return 0.0;
-  const int setback = p.front == tilt_front::staircase ? k : k % 2;
-  return setback * 0.5 * p.block_length;
+  if (p.joints == tilt_joints::persistent || p.front == tilt_front::flush) return 0.0;
+  return k * 0.5 * p.block_length;
+}
+
+/// Length of layer k's first block: half a block on the odd layers of a flush stepped front.
+inline double first_block(const tilt_part& p, int k) {
+  const bool half = p.joints == tilt_joints::stepped && p.front == tilt_front::flush && k % 2;
+  return half ? 0.5 * p.block_length : p.block_length;
 }
 
 } // namespace detail
@@ -150,15 +157,12 @@ inline tilt_blocks build_tilt_blocks(const tilt_slope& s) {
     const double y_back = y_front + p.length, eps = 1e-9 * p.block_length;
     for (int k = 0; k < layers; ++k) {
       const double z0 = k * p.block_height, z1 = z0 + p.block_height;
-      // A stepped back part behind the front part fills its layers from the front edge.
-      double y = y_front + detail::layer_start(p, k);
-      if (part == 2 && p.joints == tilt_joints::stepped && y > y_front + eps) {
-        add(y_front, z0, y, z1, part);
-      }
+      double y = y_front + detail::layer_start(p, k), next = y + detail::first_block(p, k);
       while (y < y_back - eps) {
-        const double y1 = std::min(y + p.block_length, y_back);
+        const double y1 = std::min(next, y_back);
         add(y, z0, y1, z1, part);
         y = y1;
+        next = y + p.block_length;
       }
     }
   };
