@@ -64,14 +64,8 @@ case_outcome run_case(const tilt_slope& s, bool fresh) {
 void plot_case(const case_outcome& o, const tilt_slope& s, const std::string& base,
                const std::string& title) {
   const auto& k = o.march.kinematics;
-  auto value = [&](block_motion want) {
-    return [&, want](int b) -> double {
-      if (b == 0 || k.motion.empty()) return NAN;
-      return k.motion[static_cast<std::size_t>(b)] == want ? 1.0 : NAN;
-    };
-  };
-  for (const auto w : {block_motion::stays, block_motion::slides, block_motion::rotates})
-    io::write_file_atomic(base + "_" + to_string(w) + ".dat", example::outlines(o.m, value(w)));
+  io::write_file_atomic(base + "_initial.dat",
+                        example::outlines(o.m, [](int b) { return b == 0 ? NAN : 0.0; }));
   // Outlines drawn where the blocks are at failure, displacements magnified to be seen.
   std::ostringstream moved;
   moved.precision(8);
@@ -112,7 +106,8 @@ void plot_case(const case_outcome& o, const tilt_slope& s, const std::string& ba
        << "' title '" << to_string(w) << "'";
     file = ", ''";
   }
-  gp << "\n";
+  gp << ", '" << base << "_initial.dat' using 1:2 with lines lw 0.5 dt 3 lc rgb 'gray60' title "
+     << "'at rest'\n";
   example::gnuplot(base + ".gp", gp.str());
 }
 
@@ -194,7 +189,8 @@ int main(int argc, char** argv) try {
                    std::to_string(o.march.steps) + " steps over " +
                    std::to_string(o.march.stages.size()) + " angles; fresh bisection " +
                    example::fixed(o.fresh * to_deg, 1) + " deg (" + std::to_string(o.fresh_steps) +
-                   " steps)\n");
+                   " steps); dt " + example::fixed(o.march.stages.back().relax.dt * 1e6, 1) +
+                   " us, " + std::to_string(o.m.num_blocks() - 1) + " blocks\n");
     }
   });
   example::csv out("case,exp_min_deg,exp_max_deg,dem_paper_deg,lem_deg,fdem_deg,mode");

@@ -55,9 +55,9 @@ TEST_CASE("a single block slides at beta = phi: c = 2.14 Pa adds 0.04 deg", "[ti
   const serial_threads serial;
   // A big block 0.2 x 0.1 m in plane strain: W = rho g b h = 520 N/m, A = 0.2 m^2/m, so
   // c A / W = 0.43 / 520 = 8.2e-4, and sin(beta* - phi) = c A cos(phi) / W gives
-  // beta* - phi = 4.2e-2 deg (in 3D, 0.0214 N on a 0.01 m^2 face of a 52 N block: the same
-  // 4.1e-4 per unit of the base's length-to-height ratio). Below the 0.1 deg resolution, as
-  // Sect. 5's "c ~ 0" reading has it.
+  // beta* - phi = 4.2e-2 deg. In 3D it is the same ratio: 0.0214 N on a medium block's 0.01 m^2
+  // base against its 26 N weight, 0.043 N on a big block's 0.02 m^2 against 52 N (c A / W =
+  // c / (rho g h), whatever the base). Below the 0.1 deg resolution: c ~ 0 in Sect. 5.
   const auto s = single_part(0.2, 0.1, 0.2, 0.1);
   const double W = s.density * 9.81 * 0.2 * 0.1, cA = s.interface.cohesion * 0.2;
   const double phi = s.interface.friction_angle;
