@@ -100,6 +100,18 @@ install(FILES "${CMAKE_CURRENT_BINARY_DIR}/fdemConfig.cmake"
         DESTINATION "${FDEM_INSTALL_CMAKEDIR}")
 
 # ---- tests, benchmarks, examples ---------------------------------------------------------------
+# Scene files (fdem/io/scene_file.hpp) need toml++ and the runner and examples parse their
+# options with CLI11 (Debian libtomlplusplus-dev, libcli11-dev; scripts/install_deps.sh). Only
+# the programs and tests that use them look for them: fdem::fdem needs neither.
+if(FDEM_BUILD_TESTS OR FDEM_BUILD_EXAMPLES)
+  find_package(tomlplusplus 3 QUIET)
+  if(NOT tomlplusplus_FOUND)
+    message(STATUS "fdem: toml++ not found - the fdem runner and the scene-file tests are off")
+  endif()
+endif()
+if(FDEM_BUILD_EXAMPLES)
+  find_package(CLI11 2 REQUIRED)
+endif()
 if(FDEM_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

@@ -44,6 +44,10 @@ fdem_add_test(test_strength test_strength.cpp)
 fdem_add_test(test_plane_strain_vs_3d test_plane_strain_vs_3d.cpp)
 fdem_add_test(test_determinism test_determinism.cpp)
 fdem_add_test(test_slope test_slope.cpp)
+if(tomlplusplus_FOUND)
+  fdem_add_test(test_scene_file test_scene_file.cpp)
+  target_link_libraries(test_scene_file PRIVATE tomlplusplus::tomlplusplus)
+endif()
 # ---- end of test executables -------------------------------------------------------------------
 
 # ---- downstream consumers ----------------------------------------------------------------------

@@ -1,0 +1,270 @@
+// Scene files: what a valid file parses into (units, defaults, overrides), and the bad-input list
+// of docs/SCENES.md: every case is refused with a message naming the key, the value and what is
+// allowed (line and column for keys). FDEM_PRINT_SCENE_ERRORS=1 prints the table for the docs.
+#include "fdem/io/scene_file.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <cstdlib>
+#include <iostream>
+#include <string>
+#include <vector>
+
+using namespace fdem;
+
+namespace {
+
+// A small valid scene (no preset): a benched section and one joint set.
+const std::string section_text = R"([section]
+kind = "polygon"
+points_m = [[0, 0], [40, 0], [40, 30], [20, 30], [20, 20], [10, 20], [0, 10]]
+)";
+const std::string set_text = R"([[sets]]
+dip_deg = 65
+dip_direction_deg = 270
+spacing_m = 2
+cohesion_mpa = 0.13
+)";
+const std::string base = "name = \"base\"\n" + section_text + set_text;
+
+std::string message_of(const std::string& text) {
+  try {
+    io::parse_scene_string(text, "case.toml");
+  } catch (const io::scene_file_error& e) {
+    return e.what();
+  }
+  return "(accepted)";
+}
+
+struct bad_case {
+  std::string what;    ///< the case, as docs/SCENES.md lists it
+  std::string text;    ///< the whole file
+  std::string message; ///< a part of the message it must get
+};
+
+// Each case is the valid base with one thing wrong (or a whole file), and the text its message
+// must contain: the key (with its table), the value, and the allowed range or set.
+std::vector<bad_case> bad_cases() {
+  const std::string sets9 = [] {
+    std::string s;
+    for (int i = 0; i < 9; ++i)
+      s += set_text;
+    return s;
+  }();
+  return {
+      {"typo in a top-level key", "lenght_x_m = 50\n" + base,
+       "case.toml:1:1: unknown key 'lenght_x_m' at the top level (did you mean 'length_x_m'?)"},
+      {"typo in a set's key", base + "spacng_m = 2\n",
+       "case.toml:10:1: unknown key 'spacng_m' in [sets[1]] (did you mean 'spacing_m'?)"},
+      {"unknown table", base + "[solver.relaxx]\ntolerance = 1e-5\n",
+       "unknown key 'relaxx' in [solver] (did you mean 'relax'?)"},
+      {"key unknown anywhere", base + "[boundaries]\nleft = \"fixed\"\n",
+       "unknown key 'left' in [boundaries] (see docs/SCENES.md)"},
+      {"number given as a string", base + "tensile_mpa = \"0.6\"\n",
+       "sets[1].tensile_mpa = \"0.6\" is invalid: must be a number, not a string"},
+      {"dip out of range",
+       "name = \"x\"\n" + section_text + "[[sets]]\ndip_deg = 95\ndip_direction_deg = 0\n",
+       "case.toml:6:11: sets[1].dip_deg = 95 is invalid: must be in [0, 90] deg"},
+      {"dip direction 360",
+       "name = \"x\"\n" + section_text + "[[sets]]\ndip_deg = 45\ndip_direction_deg = 360\n",
+       "sets[1].dip_direction_deg = 360 is invalid: must be in [0, 360) deg"},
+      {"missing dip direction", "name = \"x\"\n" + section_text + "[[sets]]\ndip_deg = 45\n",
+       "[sets[1]]: dip_direction_deg is required"},
+      {"negative spacing", base + "[[sets]]\ndip_deg = 0\ndip_direction_deg = 0\nspacing_m = -2\n",
+       "sets[2].spacing_m = -2 is invalid: must be > 0 m"},
+      {"spacing nan", base + "[[sets]]\ndip_deg = 0\ndip_direction_deg = 0\nspacing_m = nan\n",
+       "sets[2].spacing_m = nan is invalid: must be > 0 m"},
+      {"length inf", "length_x_m = inf\n" + base, "length_x_m = inf is invalid: must be > 0 m"},
+      {"friction 90 deg", base + "[intact_rock]\nfriction_deg = 90\n",
+       "intact_rock.friction_deg = 90 is invalid: must be in [0, 90) deg"},
+      {"negative cohesion",
+       "name = \"x\"\n" + section_text +
+           "[[sets]]\ndip_deg = 45\ndip_direction_deg = 0\ncohesion_mpa = -0.1\n",
+       "sets[1].cohesion_mpa = -0.1 is invalid: must be >= 0 MPa"},
+      {"zero stiffness", base + "[intact_rock]\nnormal_stiffness_gpa_per_m = 0\n",
+       "intact_rock.normal_stiffness_gpa_per_m = 0 is invalid: must be > 0 GPa/m"},
+      {"nine joint sets", "name = \"x\"\n" + section_text + sets9,
+       "sets = [ 9 tables ] is invalid: must have 1 to 8 entries, not 9"},
+      {"no joint sets", "name = \"x\"\n" + section_text,
+       "the scene: no joint sets: give 1 to 8 [[sets]] tables, or a [preset]"},
+      {"no section", "name = \"x\"\n" + set_text, "the scene: no section"},
+      {"section of two points", "[section]\npoints_m = [[0, 0], [1, 0]]\n" + set_text,
+       "section.points_m = [ [ 0, 0 ], [ 1, 0 ] ] is invalid: must have 3 to 10000 entries, not 2"},
+      {"clockwise section", "[section]\npoints_m = [[0, 0], [0, 10], [10, 0]]\n" + set_text,
+       "must be listed counter-clockwise in (y, z) with a positive area (it has -50"},
+      {"self-intersecting section",
+       "[section]\npoints_m = [[0, 0], [10, 10], [10, 0], [0, 10]]\n" + set_text,
+       "edges 1 and 3 cross: the polygon must be simple"},
+      {"point with three numbers",
+       "[section]\npoints_m = [[0, 0], [10, 0, 1], [0, 10]]\n" + set_text,
+       "section.points_m[2] = [ 10, 0, 1 ] is invalid: must be a pair of numbers [y, z] in metres"},
+      {"unknown section kind", "[section]\nkind = \"circle\"\n" + set_text,
+       "section.kind = \"circle\" is invalid: must be one of \"polygon\", \"slope\""},
+      {"unknown preset", "[preset]\nname = \"table9\"\n",
+       "preset.name = \"table9\" is invalid: is not a preset; known presets:"},
+      {"unknown damping", base + "[solver]\ndamping = \"cundall\"\n",
+       "solver.damping = \"cundall\" is invalid: must be one of \"local\", \"kinetic\", "
+       "\"viscous\", \"none\""},
+      {"local damping alpha 1", base + "[solver]\ndamping_coefficient = 1\n",
+       "solver.damping_coefficient = 1 is invalid: must be in [0, 1) (Cundall's alpha)"},
+      {"unknown boundary", base + "[boundaries]\nbottom = \"pinned\"\n",
+       "boundaries.bottom = \"pinned\" is invalid: must be one of \"free\", \"fixed\", \"roller\""},
+      {"persistence 0", base + "[sets.persistence]\nfraction = 0\n",
+       "sets[1].persistence.fraction = 0 is invalid: must be in (0, 1]"},
+      {"persistence 1.5", base + "[sets.persistence]\nfraction = 1.5\n",
+       "sets[1].persistence.fraction = 1.5 is invalid: must be in (0, 1]"},
+      {"negative seed", base + "[sets.persistence]\nlayout = \"random\"\nseed = -1\n",
+       "sets[1].persistence.seed = -1 is invalid: must be an integer in [0, "},
+      {"polygon excavation without stages", base + "[excavation]\nkind = \"polygons\"\n",
+       "[excavation]: kind = \"polygons\" needs at least one [[excavation.stages]] table"},
+      {"stages without polygons kind",
+       base + "[excavation]\nkind = \"vertical_columns\"\n[[excavation.stages]]\npolygon_m = "
+              "[[0, 0], [1, 0], [0, 1]]\n",
+       "[[excavation.stages]] are read only with kind = \"polygons\""},
+      {"layers without final depth", base + "[excavation]\nkind = \"horizontal_layers\"\n",
+       "kind = \"horizontal_layers\" needs final_depth_m > 0"},
+      {"resolution over step", base + "[search]\nstep_m = 1\nresolution_m = 2\n",
+       "search.resolution_m = 2 is invalid: must not exceed step_m = 1"},
+      {"zero step budget", base + "[solver.relax]\nmax_steps = 0\n",
+       "solver.relax.max_steps = 0 is invalid: must be an integer in [1, 1000000000000]"},
+      {"fractional step budget", base + "[solver.relax]\nmax_steps = 1.5\n",
+       "solver.relax.max_steps = 1.5 is invalid: must be an integer, not a number"},
+      {"time-step factor over 1", base + "[solver.relax]\ntime_step_factor = 1.5\n",
+       "solver.relax.time_step_factor = 1.5 is invalid: must be in (0, 1]"},
+      {"boolean as a string", "clip = \"yes\"\n" + base,
+       "clip = \"yes\" is invalid: must be true or false, not a string"},
+      {"unknown dimension", "dimension = \"2d\"\n" + base,
+       "dimension = \"2d\" is invalid: must be one of \"auto\", \"plane_strain\", \"3d\""},
+      {"sets as one table", "name = \"x\"\n" + section_text + "[sets]\ndip_deg = 45\n",
+       "sets = { table } is invalid: must be an array, not a table"},
+      {"slope run over width", "[section]\nkind = \"slope\"\nwidth_m = 40\nrun_m = 50\n" + set_text,
+       "section.run_m = 50 is invalid: must not exceed width_m = 40"},
+      {"extension table not a table", "fos = 3\n" + base,
+       "fos = 3 is invalid: must be a table ([fos])"},
+      {"TOML syntax error", base + "spacing_m 2\n", "TOML syntax error"},
+      {"duplicate key", base + "spacing_m = 3\n", "case.toml:10:"},
+  };
+}
+
+} // namespace
+
+TEST_CASE("a scene file parses into the scene with SI units", "[scene_file]") {
+  const auto doc =
+      io::parse_scene_string("length_x_m = 30\nunit_weight_kn_per_m3 = 25\n" + base + R"([[sets]]
+name = "bedding"
+dip_deg = 10
+dip_direction_deg = 90
+offset_m = 1.5
+material = "intact"
+tensile_mpa = 0.2
+[sets.persistence]
+fraction = 0.6
+trace_length_m = 4
+[solver]
+damping = "kinetic"
+lump_rule = "gauss"
+[solver.relax]
+max_steps = 5000
+[search]
+step_m = 4
+refine = "bisect"
+[fos]
+anything = 1
+)");
+  const auto& s = doc.scene;
+  CHECK(s.name == "base");
+  REQUIRE(s.section.size() == 7);
+  CHECK(s.section[3].x() == 20.0);
+  CHECK(s.length_x == 30.0);
+  CHECK(s.unit_weight == 25e3);
+  REQUIRE(s.sets.size() == 2);
+  // Degrees convert exactly as fdem::deg does (bitwise: presets compare equal).
+  CHECK(s.sets[0].dip == deg(65));
+  CHECK(s.sets[0].dip_direction == deg(270));
+  CHECK(s.sets[0].material.cohesion == 0.13 * 1e6);
+  CHECK(s.sets[0].material.friction_angle == paper_joint().friction_angle); // default kept
+  CHECK(std::isnan(s.sets[0].offset));
+  CHECK(s.sets[1].name == "bedding");
+  CHECK(s.sets[1].offset == 1.5);
+  CHECK(s.sets[1].material.normal_stiffness == paper_intact_rock().normal_stiffness);
+  CHECK(s.sets[1].material.tensile_strength == 0.2e6);
+  CHECK(s.sets[1].persistence.fraction == 0.6);
+  CHECK(s.sets[1].persistence.trace_length == 4.0);
+  CHECK(s.solver.damping == solver_spec::kinetic);
+  CHECK(s.solver.lump_rule == solver_spec::gauss);
+  CHECK(s.solver.relax.max_steps == 5000);
+  CHECK(s.solver.relax.energy_window_steps == 1000); // scene default kept
+  CHECK(s.search.step == 4.0);
+  CHECK_FALSE(s.search.march);
+  CHECK_FALSE(s.slope.has_value());
+  REQUIRE(doc.extensions == std::vector<std::string>{"fos"});
+}
+
+TEST_CASE("a scene file's absent keys keep the scene defaults", "[scene_file]") {
+  const auto s = io::parse_scene_string(base).scene;
+  const fdem::scene d;
+  CHECK(s.length_x == d.length_x);
+  CHECK(s.unit_weight == d.unit_weight);
+  CHECK(s.gravity == d.gravity);
+  CHECK(s.clip == d.clip);
+  CHECK(s.dimension == d.dimension);
+  CHECK(s.boundaries.bottom == d.boundaries.bottom);
+  CHECK(s.excavation.kind == d.excavation.kind);
+  CHECK(s.solver.relax.tolerance == d.solver.relax.tolerance);
+  CHECK(s.sets[0].spacing == 2.0);
+  CHECK(s.sets[0].persistence.persistent());
+}
+
+TEST_CASE("a slope section from Fig. 2 parameters", "[scene_file]") {
+  const auto s = io::parse_scene_string("length_x_m = 40\n[section]\nkind = \"slope\"\nalpha_deg = "
+                                        "45\n" +
+                                        set_text)
+                     .scene;
+  REQUIRE(s.slope.has_value());
+  const auto g = slope_geometry::paper_fig2(deg(45));
+  CHECK(s.slope->alpha == g.alpha);
+  CHECK(s.slope->length_x == 40.0);
+  CHECK(s.section == g.section());
+}
+
+TEST_CASE("an extension table's reader reports its unknown keys with line and column",
+          "[scene_file]") {
+  const auto doc =
+      io::parse_scene_string(base + "[fos]\ntolerance = 0.01\ntolerence = 2\n", "f.toml");
+  auto r = doc.extension("fos");
+  CHECK(r.number("tolerance", 0.05, io::value_range::positive()) == 0.01);
+  try {
+    r.finish();
+    FAIL("finish() accepted an unknown key");
+  } catch (const io::scene_file_error& e) {
+    CHECK(std::string(e.what()) ==
+          "f.toml:12:1: unknown key 'tolerence' in [fos] (did you mean 'tolerance'?)");
+    CHECK(e.line() == 12);
+    CHECK(e.column() == 1);
+    CHECK(e.key() == "fos.tolerence");
+  }
+  // Absent extension: every getter's default, and nothing unknown.
+  auto none = doc.extension("tilt");
+  CHECK(none.number("step_deg", 0.5) == 0.5);
+  none.finish();
+}
+
+TEST_CASE("a missing scene file is refused with its path", "[scene_file]") {
+  CHECK_THROWS_WITH(io::parse_scene_file("/nonexistent/x.toml"),
+                    Catch::Contains("cannot read scene file '/nonexistent/x.toml'"));
+}
+
+TEST_CASE("every bad scene file gets its message", "[scene_file]") {
+  const bool print = std::getenv("FDEM_PRINT_SCENE_ERRORS") != nullptr;
+  int n = 0;
+  for (const auto& c : bad_cases()) {
+
+    ++n;
+    const std::string m = message_of(c.text);
+    INFO("case: " << c.what << "\nmessage: " << m);
+    CHECK(m.find(c.message) != std::string::npos);
+    CHECK(m != "(accepted)");
+    if (print) std::cout << "| " << c.what << " | `" << m << "` |\n";
+  }
+  CHECK(n >= 25);
+}
