@@ -147,30 +147,22 @@ const char* const header = "knob,value,ds_m,error_pct,wall_s,steps\n";
 
 int main(int argc, char** argv) try {
   // --knob LIST and --combine are this example's own options; the rest are every example's.
+  const std::vector<std::string> knob_names{"default",     "block_size_m", "block_m_res_0.25",
+                                            "step_m",      "resolution_m", "tolerance",
+                                            "damping",     "dt_factor",    "lump_rule",
+                                            "block_shape", "refine",       "slope_examples",
+                                            "space",       "precision"};
   std::vector<std::string> selected;
   bool combine_only = false;
-  std::vector<char*> rest{argv[0]};
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--knob") {
-      if (i + 1 >= argc) throw std::invalid_argument("accuracy_cost: --knob needs a value");
-      std::stringstream ss(argv[++i]);
-      for (std::string k; std::getline(ss, k, ',');)
-        selected.push_back(k);
-    } else if (a == "--combine") {
-      combine_only = true;
-    } else if (a == "--help" || a == "-h") {
-      std::cout
-          << "usage: accuracy_cost [--out DIR] [--quick] [--threads N] [--knob K1,K2...] "
-             "[--combine]\n  knobs: default block_size_m block_m_res_0.25 step_m resolution_m "
-             "tolerance "
-             "damping dt_factor lump_rule block_shape refine slope_examples space precision\n";
-      return 0;
-    } else {
-      rest.push_back(argv[i]);
-    }
-  }
-  const auto opt = example::parse(static_cast<int>(rest.size()), rest.data(), "accuracy_cost");
+  CLI::App app("accuracy_cost");
+  example::options opt;
+  std::string threads = "auto";
+  example::add_common_options(app, opt, threads, "accuracy_cost");
+  app.add_option("--knob", selected, "comma-separated knobs to run (default: all)")
+      ->delimiter(',')
+      ->check(example::one_of(knob_names));
+  app.add_flag("--combine", combine_only, "only combine the parts already written");
+  example::parse_app(app, argc, argv, opt, threads, "accuracy_cost");
   if (opt.threads > 0) parallel::set_threads(opt.threads);
   const knobs base;
   const auto s0 = study_scene(base);

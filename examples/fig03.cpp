@@ -14,8 +14,10 @@ int main(int argc, char** argv) try {
   std::string step_text, to_text;
   const auto opt = example::parse_with(
       argc, argv, "fig03",
-      {{"--step", "m, stage depth step (default 1; 2 with --quick)", &step_text},
-       {"--to", "m, deepest stage (default 38: 35 m as in Fig. 3, then a little past)", &to_text}});
+      {{"--step", "m, stage depth step (default 1; 2 with --quick)", &step_text,
+        example::positive("m")},
+       {"--to", "m, deepest stage (default 38: 35 m as in Fig. 3, then a little past)", &to_text,
+        example::positive("m")}});
   example::apply_threads(opt);
   const double step =
       step_text.empty() ? (opt.quick ? 2.0 : 1.0) : example::number("--step", step_text);

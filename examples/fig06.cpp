@@ -42,8 +42,10 @@ int main(int argc, char** argv) try {
   std::string final_text, tol_text;
   const auto opt = example::parse_with(
       argc, argv, "fig06",
-      {{"--final", "m, final depth of the horizontal layers (default 35, Figs. 3-6)", &final_text},
-       {"--c-tolerance", "MPa, bracket of the cohesion bisection (default 0.005)", &tol_text}});
+      {{"--final", "m, final depth of the horizontal layers (default 35, Figs. 3-6)", &final_text,
+        example::positive("m")},
+       {"--c-tolerance", "MPa, bracket of the cohesion bisection (default 0.005)", &tol_text,
+        example::positive("MPa")}});
   example::apply_threads(opt);
   const double final_depth = final_text.empty() ? 35.0 : example::number("--final", final_text);
   const double c_tol =

@@ -29,18 +29,23 @@ int main(int argc, char** argv) try {
               parallel_mode = "auto";
   const auto opt = example::parse_with(
       argc, argv, "fig13",
-      {{"--cohesion", "MPa, cohesion of the set-1 joints (default 0.13, Sect. 4.1)", &cohesion},
-       {"--resolution", "m, final depth bracket (default 0.5; 1 with --quick)", &resolution},
-       {"--step", "m, coarse stage step before marching at the resolution (default 4)", &step},
-       {"--spacing", "m, joint spacing of every set (default 2)", &spacing},
+      {{"--cohesion", "MPa, cohesion of the set-1 joints (default 0.13, Sect. 4.1)", &cohesion,
+        example::non_negative("MPa")},
+       {"--resolution", "m, final depth bracket (default 0.5; 1 with --quick)", &resolution,
+        example::positive("m")},
+       {"--step", "m, coarse stage step before marching at the resolution (default 4)", &step,
+        example::positive("m")},
+       {"--spacing", "m, joint spacing of every set (default 2)", &spacing, example::positive("m")},
        {"--shift",
         "fraction of the spacing the set-1 planes are moved by (default 0: a plane "
         "through the toe)",
-        &shift},
+        &shift, example::number_in(-1, 1, false, false)},
        {"--intact-tensile", "MPa, tensile strength of the intact rock (default 0.6, Sect. 4.1)",
-        &intact_tensile},
-       {"--theta", "comma-separated joint inclinations [deg] (default 50,55,...,80)", &thetas_text},
-       {"--parallel", example::parallel_help(), &parallel_mode}});
+        &intact_tensile, example::non_negative("MPa")},
+       {"--theta", "comma-separated joint inclinations [deg] (default 50,55,...,80)", &thetas_text,
+        example::number_list(example::number_in(0, 90, true, true, "deg"))},
+       {"--parallel", example::parallel_help(), &parallel_mode,
+        example::one_of({"auto", "across", "inside"})}});
   example::apply_threads(opt);
   example::dem_settings d;
   d.resolution =

@@ -14,14 +14,17 @@ int main(int argc, char** argv) try {
   const auto opt = example::parse_with(
       argc, argv, "table1",
       {{"--tensile", "MPa, tensile strength of the joints (default 0.6, the Sect. 4.1 joint's)",
-        &tensile},
-       {"--resolution", "m, final depth bracket (default 1; 2 with --quick)", &resolution},
+        &tensile, example::non_negative("MPa")},
+       {"--resolution", "m, final depth bracket (default 1; 2 with --quick)", &resolution,
+        example::positive("m")},
        {"--step",
         "m, coarse stage step before marching at the resolution (default: the "
         "resolution, i.e. no coarse stages)",
-        &step},
-       {"--theta", "comma-separated joint inclinations [deg] (default 60,65,70,75)", &thetas_text},
-       {"--parallel", example::parallel_help(), &parallel_mode}});
+        &step, example::positive("m")},
+       {"--theta", "comma-separated joint inclinations [deg] (default 60,65,70,75)", &thetas_text,
+        example::number_list(example::number_in(0, 90, true, true, "deg"))},
+       {"--parallel", example::parallel_help(), &parallel_mode,
+        example::one_of({"auto", "across", "inside"})}});
   example::apply_threads(opt);
   example::dem_settings d;
   d.resolution =

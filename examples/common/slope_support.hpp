@@ -24,38 +24,30 @@ namespace example {
 
 // ---- options ------------------------------------------------------------------------------------
 
-/// An example-specific `--name value` option: its help line and where its text goes.
+/// An example-specific `--name value` option: its help line, where its text goes, and the
+/// values it allows (number_in, positive, number_list, one_of: a value outside them is refused
+/// with the option's name before anything runs).
 struct extra_option {
   std::string name; ///< "--tensile"
   std::string help; ///< "MPa, tensile strength of the joints (default 0.6)"
   std::string* value;
+  CLI::Validator allowed;
 };
 
-/// example::parse plus `extra` options (taken out of argv first); --help lists both.
+/// example::parse plus `extra` options and, through `more`, anything else CLI11 can add
+/// (flags); --help lists them all.
 inline options parse_with(int argc, char** argv, const std::string& name,
-                          const std::vector<extra_option>& extra) {
-  std::vector<char*> rest{argv[0]};
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--help" || a == "-h") {
-      std::cout << "usage: " << name << " [--out DIR] [--quick] [--threads N]";
-      for (const auto& e : extra)
-        std::cout << " [" << e.name << " X]";
-      std::cout << "\n";
-      for (const auto& e : extra)
-        std::cout << "  " << e.name << ": " << e.help << "\n";
-      std::exit(0);
-    }
-    bool taken = false;
-    for (const auto& e : extra)
-      if (a == e.name) {
-        if (i + 1 >= argc) throw std::invalid_argument(name + ": " + a + " needs a value");
-        *e.value = argv[++i];
-        taken = true;
-      }
-    if (!taken) rest.push_back(argv[i]);
-  }
-  return parse(static_cast<int>(rest.size()), rest.data(), name);
+                          const std::vector<extra_option>& extra,
+                          const std::function<void(CLI::App&)>& more = {}) {
+  CLI::App app(name);
+  options o;
+  std::string threads = "auto";
+  add_common_options(app, o, threads, name);
+  for (const auto& e : extra)
+    app.add_option(e.name, *e.value, e.help)->check(e.allowed);
+  if (more) more(app);
+  parse_app(app, argc, argv, o, threads, name);
+  return o;
 }
 
 /// A number option's value (its text), naming the option when it is not a number.

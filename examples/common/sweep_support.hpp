@@ -44,38 +44,25 @@ struct sweep_cli {
 
 inline sweep_cli parse_sweep_cli(int argc, char** argv, const std::string& name) {
   sweep_cli c;
-  std::vector<char*> rest{argv[0]};
-  bool step_set = false, resolution_set = false;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) throw std::invalid_argument(name + ": " + a + " needs a value");
-      return argv[++i];
-    };
-    if (a == "--parallel")
-      c.mode = fdem::sweep::parse_parallelism(value());
-    else if (a == "--fresh")
-      c.fresh = true;
-    else if (a == "--resolution")
-      c.dem.resolution = number(a, value()), resolution_set = true;
-    else if (a == "--step")
-      c.dem.step = number(a, value()), step_set = true;
-    else if (a == "--spacing")
-      c.dem.spacing = number(a, value());
-    else if (a == "--help" || a == "-h") {
-      std::cout << "usage: " << name
-                << " [--out DIR] [--quick] [--threads N] [--parallel auto|across|inside]"
-                   " [--fresh] [--step M] [--resolution M] [--spacing M]\n"
-                   "  reruns resume from DIR/"
-                << name << "_points.csv; --fresh starts over\n";
-      std::exit(0);
-    } else
-      rest.push_back(argv[i]);
-  }
-  c.base = parse(static_cast<int>(rest.size()), rest.data(), name);
+  CLI::App app(name, "reruns resume from DIR/" + name + "_points.csv; --fresh starts over");
+  std::string threads = "auto", mode = "auto";
+  add_common_options(app, c.base, threads, name);
+  app.add_option("--parallel", mode, "auto|across|inside: points in parallel or one by one")
+      ->check(one_of({"auto", "across", "inside"}));
+  app.add_flag("--fresh", c.fresh, "start over instead of resuming the CSV");
+  auto* resolution = app.add_option("--resolution", c.dem.resolution,
+                                    "m, final depth bracket (default 1; 2 with --quick)")
+                         ->check(positive("m"));
+  auto* step =
+      app.add_option("--step", c.dem.step, "m, coarse stage step (default 4; 8 with --quick)")
+          ->check(positive("m"));
+  app.add_option("--spacing", c.dem.spacing, "m, joint spacing of every set (default 2)")
+      ->check(positive("m"));
+  parse_app(app, argc, argv, c.base, threads, name);
+  c.mode = fdem::sweep::parse_parallelism(mode);
   if (c.base.quick) {
-    if (!step_set) c.dem.step = 8.0;
-    if (!resolution_set) c.dem.resolution = 2.0;
+    if (!step->count()) c.dem.step = 8.0;
+    if (!resolution->count()) c.dem.resolution = 2.0;
   }
   return c;
 }

@@ -1,0 +1,19 @@
+# Runs one program and checks how it ended: ctest -P script, called by fdem_cli_test().
+#   -DCOMMAND="prog;arg;..."  -DEXPECT_RC=N  -DEXPECT_STDERR=regex  [-DNOT_CREATED=path]
+# Fails unless the exit code is EXPECT_RC and stderr matches EXPECT_STDERR; with NOT_CREATED,
+# also when that path exists afterwards (a refused input writes nothing).
+if(NOT_CREATED AND EXISTS "${NOT_CREATED}")
+  file(REMOVE_RECURSE "${NOT_CREATED}")
+endif()
+execute_process(COMMAND ${COMMAND} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err
+                TIMEOUT 120)
+if(NOT rc STREQUAL "${EXPECT_RC}")
+  message(FATAL_ERROR "exit code ${rc}, expected ${EXPECT_RC}\nstdout: ${out}\nstderr: ${err}")
+endif()
+if(NOT err MATCHES "${EXPECT_STDERR}")
+  message(FATAL_ERROR "stderr does not match '${EXPECT_STDERR}':\n${err}")
+endif()
+if(NOT_CREATED AND EXISTS "${NOT_CREATED}")
+  message(FATAL_ERROR "${NOT_CREATED} was written although the input was refused")
+endif()
+message(STATUS "exit ${rc}: ${err}")
