@@ -166,6 +166,7 @@ public:
     text_ += os.str() + "\n";
   }
   void write(const std::string& path) const { fdem::io::write_file_atomic(path, text_); }
+  const std::string& text() const { return text_; }
 
 private:
   std::string text_;

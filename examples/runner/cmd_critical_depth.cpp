@@ -1,0 +1,73 @@
+// `fdem critical-depth SCENE`: the critical-depth search the paper examples run (coarse stages,
+// then a march or a bisection to the scene's resolution), with its bracket. Writes
+// critical_depth.csv (every stage in the order run) and critical_depth.json (the summary).
+#include "cmd_critical_depth.hpp"
+
+namespace runner {
+
+namespace {
+
+template <class Space, class Law, class Damping>
+int search(const fdem::io::scene_document& doc, runner_context& ctx) {
+  const auto& s = doc.scene;
+  progress_line line(ctx.quiet);
+  stage_status status;
+  auto p = prepare<Space>(s);
+  progress_stepper<Law, Damping> st(fdem::scene_stepper<Law, Damping>(s), line, status);
+  if (!ctx.quiet)
+    std::cerr << "fdem critical-depth: " << s.name << ": " << combination_text(s) << ", "
+              << p.sm.model.num_blocks() << " blocks, " << p.sm.model.num_contacts()
+              << " contacts\n";
+  const auto r = fdem::critical_depth(p, st);
+  line.finish();
+  const double wall = ctx.clock.seconds();
+
+  auto j = summary_head(ctx, doc, "critical-depth");
+  model_counts(j, p.sm.model);
+  json result = json::object();
+  result.boolean("found", r.found)
+      .num("ds_m", r.found ? r.depth : NAN)
+      .num("deepest_stable_m", r.depth)
+      .num("failed_m", r.found ? r.failed_depth : NAN)
+      .add("bracket_m", "[" + json::number(r.depth) + ", " +
+                            json::number(r.found ? r.failed_depth : NAN) + "]")
+      .integer("stages", r.stages)
+      .integer("steps", r.steps)
+      .str("reason", r.reason);
+  j.sub("result", result);
+  j.sub("stages", stage_verdicts(r.history));
+  j.num("wall_seconds", wall);
+  const std::string csv = write_result(ctx, "critical_depth.csv", stage_csv(r.history));
+  write_vtk_state(ctx, s.name, p.sm.model, r.depth, "Ds");
+  const std::string js = write_result(ctx, "critical_depth.json", j.text() + "\n");
+
+  std::ostringstream os;
+  if (r.found)
+    os << "Ds " << r.depth << " m (bracket [" << r.depth << ", " << r.failed_depth << "] m): "
+       << r.reason << "\n";
+  else
+    os << "no critical depth: " << r.reason << "\n";
+  os << "stages " << r.stages << ", steps " << r.steps << ", wall " << wall << " s\n"
+     << "results " << csv << ", " << js << "\n";
+  std::cout << os.str();
+  return r.found ? exit_ok : exit_no_answer;
+}
+
+} // namespace
+
+void add_critical_depth_command(CLI::App& app, runner_context& ctx, int& exit_status) {
+  auto* cmd = app.add_subcommand("critical-depth",
+                                 "the critical excavation depth Ds of a scene, with its bracket");
+  add_common_options(*cmd, ctx);
+  cmd->callback([&ctx, &exit_status] {
+    exit_status = guarded("critical-depth", [&ctx] {
+      const auto doc = load_scene(ctx);
+      return dispatch(doc.scene, [&](auto space, auto law, auto damping) {
+        return search<typename decltype(space)::type, typename decltype(law)::type,
+                      typename decltype(damping)::type>(doc, ctx);
+      });
+    });
+  });
+}
+
+} // namespace runner

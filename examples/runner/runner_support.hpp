@@ -1,0 +1,418 @@
+// Shared plumbing of the `fdem` runner's subcommands: the options every subcommand has, exit
+// codes, scene loading, the fixed list of compiled solver combinations and the dispatch onto
+// them, the progress line on stderr, and the JSON summary and CSV results (written atomically).
+// A new subcommand (cmd_<name>.hpp/.cpp) uses these and registers itself in main.cpp.
+#pragma once
+
+#include "../common/example_support.hpp"
+
+#include "fdem/excavation/scene_search.hpp"
+#include "fdem/io/atomic_file.hpp"
+#include "fdem/io/scene_file.hpp"
+#include "fdem/parallel/openmp.hpp"
+#include "fdem/scene/build.hpp"
+#include "fdem/version.hpp"
+#if __has_include("fdem/io/vtk.hpp")
+#include "fdem/io/vtk.hpp"
+#define FDEM_RUNNER_HAS_VTK 1
+#else
+#define FDEM_RUNNER_HAS_VTK 0
+#endif
+
+#include <CLI/CLI.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <functional>
+#include <iomanip>
+#include <memory>
+#include <algorithm>
+#include <iostream>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <type_traits>
+#include <unistd.h>
+#include <utility>
+#include <vector>
+
+namespace runner {
+
+/// Whether --vtk can write ParaView files (fdem/io/vtk.hpp is present).
+constexpr bool vtk_available = FDEM_RUNNER_HAS_VTK != 0;
+
+/// Exit codes of every subcommand.
+enum exit_code : int {
+  exit_ok = 0,        ///< the model reached an answer
+  exit_no_answer = 1, ///< it ran but did not reach one (undecided stage, nothing failed)
+  exit_bad_input = 2, ///< the scene or an option was refused; nothing was written
+};
+
+/// What the options every subcommand shares set, and the run's clock.
+struct runner_context {
+  std::string scene_path;
+  std::string out;                ///< --out; default results/<scene name>
+  std::string threads_text = "auto";
+  bool quiet = false;
+  bool vtk = false;
+  std::string command_line;       ///< echoed in the JSON summary
+  example::stopwatch clock;
+  int threads() const { return example::parse_threads(threads_text); }
+};
+
+/// Adds SCENE and --out, --threads, --quiet, --vtk to a subcommand.
+inline void add_common_options(CLI::App& cmd, runner_context& ctx) {
+  cmd.add_option("scene", ctx.scene_path, "scene file (TOML, docs/SCENES.md)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  cmd.add_option("--out", ctx.out, "directory of the results (default results/<scene name>)");
+  cmd.add_option("--threads", ctx.threads_text, "OpenMP threads: N >= 1, or auto (every core)")
+      ->check(example::thread_count());
+  cmd.add_flag("--quiet", ctx.quiet, "no progress line and no report on stderr");
+  cmd.add_flag("--vtk", ctx.vtk, "also write ParaView files (DIR/vtk)");
+}
+
+// ---- scenes --------------------------------------------------------------------------------------
+
+/// Reads the scene file; throws fdem::io::scene_file_error (bad input) naming what is wrong.
+inline fdem::io::scene_document load_scene(runner_context& ctx) {
+  auto doc = fdem::io::parse_scene_file(ctx.scene_path);
+  fdem::validate(doc.scene);
+  if (ctx.vtk && !vtk_available)
+    throw fdem::invalid_parameter("fdem: --vtk: this fdem was built without fdem/io/vtk.hpp");
+  if (ctx.out.empty()) ctx.out = "results/" + doc.scene.name;
+  fdem::parallel::set_threads(ctx.threads());
+  return doc;
+}
+
+// ---- compiled combinations ------------------------------------------------------------------------
+
+/// Type tag.
+template <class T> struct tag {
+  using type = T;
+};
+
+/// One compiled (law, damping) stepper; each runs in plane strain and 3D, in double, with any of
+/// the lump rules (corner, gauss, centre: they only change how the model is built).
+struct combination {
+  fdem::solver_spec::law_type law;
+  fdem::solver_spec::damping_type damping;
+  const char* law_name;
+  const char* damping_name;
+};
+
+/// The fixed list (as LIGGGHTS lists its pair-model combinations): a scene asking for another
+/// is refused with this list.
+inline const std::vector<combination>& compiled_combinations() {
+  using s = fdem::solver_spec;
+  static const std::vector<combination> list{
+      {s::mohr_coulomb, s::local, "mohr_coulomb", "local"},
+      {s::mohr_coulomb, s::kinetic, "mohr_coulomb", "kinetic"},
+      {s::mohr_coulomb, s::viscous, "mohr_coulomb", "viscous"},
+      {s::elastic, s::local, "elastic", "local"},
+  };
+  return list;
+}
+
+inline const char* lump_rule_name(fdem::solver_spec::lump_type r) {
+  return r == fdem::solver_spec::corner ? "corner" : r == fdem::solver_spec::gauss ? "gauss" : "centre";
+}
+inline const char* damping_name(fdem::solver_spec::damping_type d) {
+  const char* names[] = {"local", "kinetic", "viscous", "none"};
+  return names[static_cast<int>(d)];
+}
+inline const char* law_name(fdem::solver_spec::law_type l) {
+  return l == fdem::solver_spec::mohr_coulomb ? "mohr_coulomb" : "elastic";
+}
+
+/// "plane_strain / mohr_coulomb / local / corner / double": what a scene runs.
+inline std::string combination_text(const fdem::scene& s) {
+  return std::string(fdem::runs_plane_strain(s) ? "plane_strain" : "3d") + " / " +
+         law_name(s.solver.law) + " / " + damping_name(s.solver.damping) + " / " +
+         lump_rule_name(s.solver.lump_rule) + " / double";
+}
+
+/// The compiled list as text, for --help and refusals.
+inline std::string combinations_list() {
+  std::string out;
+  for (const auto& c : compiled_combinations())
+    out += std::string(out.empty() ? "" : ", ") + c.law_name + "/" + c.damping_name;
+  return "{" + out + "} x {corner, gauss, centre} x {plane_strain, 3d}, double";
+}
+
+/// Calls `f(tag<Space>{}, tag<Law>{}, tag<Damping>{})` with the compiled combination the
+/// scene asks for; throws fdem::invalid_parameter for a combination that is not compiled.
+template <class F> decltype(auto) dispatch(const fdem::scene& s, F&& f) {
+  using sp = fdem::solver_spec;
+  const bool ps = fdem::runs_plane_strain(s);
+  auto in_space = [&](auto law, auto damping) -> decltype(auto) {
+    if (ps) return f(tag<fdem::plane_strain>{}, law, damping);
+    return f(tag<fdem::space_3d>{}, law, damping);
+  };
+  if (s.solver.law == sp::mohr_coulomb && s.solver.damping == sp::local)
+    return in_space(tag<fdem::mohr_coulomb_law>{}, tag<fdem::local_damping>{});
+  if (s.solver.law == sp::mohr_coulomb && s.solver.damping == sp::kinetic)
+    return in_space(tag<fdem::mohr_coulomb_law>{}, tag<fdem::kinetic_damping>{});
+  if (s.solver.law == sp::mohr_coulomb && s.solver.damping == sp::viscous)
+    return in_space(tag<fdem::mohr_coulomb_law>{}, tag<fdem::viscous_damping>{});
+  if (s.solver.law == sp::elastic && s.solver.damping == sp::local)
+    return in_space(tag<fdem::linear_elastic_law>{}, tag<fdem::local_damping>{});
+  throw fdem::invalid_parameter(std::string("fdem: solver law = ") + law_name(s.solver.law) +
+                                ", damping = " + damping_name(s.solver.damping) +
+                                " is not compiled into this runner; compiled: " +
+                                combinations_list());
+}
+
+/// The scene's model in Space, built with the scene's lump rule, density-scaled if asked.
+template <class Space> fdem::prepared_scene<Space> prepare(const fdem::scene& s) {
+  switch (s.solver.lump_rule) {
+  case fdem::solver_spec::gauss:
+    return fdem::prepare_scene<Space>(s, fdem::gauss_rule{});
+  case fdem::solver_spec::centre:
+    return fdem::prepare_scene<Space>(s, fdem::centre_rule{});
+  default:
+    return fdem::prepare_scene<Space>(s, fdem::corner_rule{});
+  }
+}
+
+// ---- progress ------------------------------------------------------------------------------------
+
+/// A progress line on stderr, shown once a run has taken a second and refreshed at most twice a
+/// second (in place on a terminal, a new line every 5 s otherwise); silent with --quiet.
+class progress_line {
+public:
+  explicit progress_line(bool quiet) : quiet_(quiet), tty_(::isatty(2) != 0) {}
+  /// Shows `text` (with the elapsed time) if it is time to.
+  void show(const std::string& text) {
+    if (quiet_) return;
+    const double t = clock_.seconds();
+    if (t < 1.0 || t - last_ < (tty_ ? 0.5 : 5.0)) return;
+    last_ = t;
+    std::ostringstream os;
+    os.setf(std::ios::fixed);
+    os.precision(1);
+    os << text << ", elapsed " << t << " s";
+    if (tty_)
+      std::cerr << "\r" << os.str() << "\033[K" << std::flush;
+    else
+      std::cerr << os.str() << "\n";
+    shown_ = true;
+  }
+  /// Ends the line (before other output on stderr).
+  void finish() {
+    if (shown_ && tty_) std::cerr << "\n";
+    shown_ = false;
+  }
+  double seconds() const { return clock_.seconds(); }
+
+private:
+  bool quiet_, tty_;
+  bool shown_ = false;
+  double last_ = -1e9;
+  example::stopwatch clock_;
+};
+
+/// What the progress line says about the stage under way.
+struct stage_status {
+  int stage = 0;          ///< relaxations begun (1-based)
+  int stages_planned = 0; ///< 0 = not known ahead (a search)
+  double depth = NAN;     ///< [m] of the stage under way, NaN = not known
+  long stage_steps = 0;
+  long total_steps = 0;
+  double ratio = NAN; ///< unbalanced-force ratio at the last check
+};
+
+/// The compiled stepper with a progress line: counts relaxations (reset()) and steps, and
+/// reports them with the force ratio of the last check.
+template <class Law, class Damping> class progress_stepper : public fdem::dynamic_relaxation<Law, Damping> {
+  using base = fdem::dynamic_relaxation<Law, Damping>;
+
+public:
+  progress_stepper(base b, progress_line& line, stage_status& status)
+      : base(std::move(b)), line_(&line), status_(&status) {}
+  void reset() {
+    base::reset();
+    ++status_->stage;
+    status_->stage_steps = 0;
+  }
+  template <class Model, class Hook = fdem::no_hook>
+  void do_steps(Model& m, double dt, long n, Hook&& hook = {}, bool diagnose = false) {
+    base::do_steps(m, dt, n, std::forward<Hook>(hook), diagnose);
+    status_->stage_steps += n;
+    status_->total_steps += n;
+    if (diagnose && (status_->stage_steps % 1000 == 0)) status_->ratio = ratio(m);
+    line_->show(text());
+  }
+
+private:
+  template <class Model> double ratio(const Model& m) const {
+    const auto& dg = this->diagnostics();
+    double worst = 0;
+    for (int b : m.free_blocks())
+      worst = std::max(worst, static_cast<double>(dg[3 * static_cast<std::size_t>(b)]));
+    const double ref = m.mean_free_weight();
+    return ref > 0 ? std::sqrt(worst) / ref : NAN;
+  }
+  std::string text() const {
+    const auto& s = *status_;
+    std::ostringstream os;
+    os << "stage " << s.stage;
+    if (s.stages_planned > 0) os << " of " << s.stages_planned;
+    if (std::isfinite(s.depth)) os << ", depth " << s.depth << " m";
+    os << ", steps " << s.stage_steps << " (total " << s.total_steps << ")";
+    if (std::isfinite(s.ratio)) os << ", force ratio " << std::setprecision(2) << s.ratio;
+    if (s.stages_planned > 0 && s.stage > 1) {
+      const double per = line_->seconds() / (s.stage - 1);
+      os.setf(std::ios::fixed);
+      os << std::setprecision(0) << ", ETA " << per * (s.stages_planned - s.stage + 1) << " s";
+    }
+    return os.str();
+  }
+  progress_line* line_;
+  stage_status* status_;
+};
+
+// ---- JSON and CSV --------------------------------------------------------------------------------
+
+/// A JSON value written as text: objects keep their insertion order; NaN and infinities become
+/// null (JSON has no such numbers).
+class json {
+public:
+  static json object() { return json("{", "}"); }
+  static json array() { return json("[", "]"); }
+  static std::string quote(const std::string& s) {
+    std::string out = "\"";
+    for (const char c : s) {
+      if (c == '"' || c == '\\')
+        out += std::string("\\") + c;
+      else if (c == '\n')
+        out += "\\n";
+      else if (static_cast<unsigned char>(c) < 0x20) {
+        char buf[8];
+        std::snprintf(buf, sizeof buf, "\\u%04x", c);
+        out += buf;
+      } else
+        out += c;
+    }
+    return out + "\"";
+  }
+  static std::string number(double v) {
+    if (!std::isfinite(v)) return "null";
+    std::ostringstream os;
+    os.precision(17);
+    os << v;
+    return os.str();
+  }
+  json& add(const std::string& key, const std::string& raw) {
+    items_.push_back((key.empty() ? "" : quote(key) + ": ") + raw);
+    return *this;
+  }
+  json& str(const std::string& key, const std::string& v) { return add(key, quote(v)); }
+  json& num(const std::string& key, double v) { return add(key, number(v)); }
+  json& integer(const std::string& key, long long v) { return add(key, std::to_string(v)); }
+  json& boolean(const std::string& key, bool v) { return add(key, v ? "true" : "false"); }
+  json& sub(const std::string& key, const json& v) { return add(key, v.text()); }
+  std::string text(int indent = 0) const {
+    const std::string pad(static_cast<std::size_t>(indent + 2), ' ');
+    std::string out = open_;
+    for (std::size_t i = 0; i < items_.size(); ++i)
+      out += (i ? ",\n" : "\n") + pad + items_[i];
+    return out + (items_.empty() ? "" : "\n" + std::string(static_cast<std::size_t>(indent), ' ')) + close_;
+  }
+
+private:
+  json(std::string open, std::string close) : open_(std::move(open)), close_(std::move(close)) {}
+  std::string open_, close_;
+  std::vector<std::string> items_;
+};
+
+/// The start of every summary: program, versions, command, scene echo and combination.
+inline json summary_head(const runner_context& ctx, const fdem::io::scene_document& doc,
+                         const std::string& command) {
+  json j = json::object();
+  j.str("program", "fdem").str("command", command).str("fdem_version", fdem::version());
+  j.str("command_line", ctx.command_line).str("scene_file", ctx.scene_path);
+  j.str("scene", doc.scene.name).str("preset", doc.preset);
+  j.str("combination", combination_text(doc.scene));
+  j.integer("threads", fdem::parallel::max_threads());
+  std::ostringstream toml_echo;
+  toml_echo << doc.root;
+  j.str("scene_toml", toml_echo.str()); // the inputs as parsed (defaults are docs/SCENES.md's)
+  return j;
+}
+
+/// Writes `name` under the output directory atomically (creating the directory).
+inline std::string write_result(const runner_context& ctx, const std::string& name,
+                                const std::string& text) {
+  fdem::io::make_directories(ctx.out);
+  const std::string path = ctx.out + "/" + name;
+  fdem::io::write_file_atomic(path, text);
+  return path;
+}
+
+/// The model's size in a summary.
+template <class Model> void model_counts(json& j, const Model& m) {
+  j.integer("blocks", m.num_blocks()).integer("free_blocks", m.num_free_blocks());
+  j.integer("contacts", m.num_contacts());
+  j.integer("lump_points", static_cast<long long>(m.num_contacts()) * Model::space::points);
+}
+
+/// Stages as CSV: one row per stage in the order run.
+inline std::string stage_csv(const std::vector<fdem::stage_record>& history) {
+  example::csv out("order,depth_m,verdict,removed_blocks,steps,force_ratio,kinetic_ratio,"
+                   "max_displacement_m,moving_blocks,slip_points,wall_s");
+  int k = 0;
+  for (const auto& r : history)
+    out.row(++k, r.depth, fdem::to_string(r.relax.verdict), r.removed, r.relax.steps,
+            r.relax.ratio, r.relax.kinetic_ratio, r.relax.max_displacement,
+            r.relax.moving_blocks.size(), r.relax.slipping_points.size(), r.relax.wall_seconds);
+  return out.text();
+}
+
+/// Stages as a JSON array of {depth_m, verdict, steps, reason}.
+inline json stage_verdicts(const std::vector<fdem::stage_record>& history) {
+  json a = json::array();
+  for (const auto& r : history) {
+    json e = json::object();
+    e.num("depth_m", r.depth).str("verdict", fdem::to_string(r.relax.verdict));
+    e.integer("steps", r.relax.steps).str("reason", r.relax.reason);
+    a.add("", e.text(4));
+  }
+  return a;
+}
+
+#if FDEM_RUNNER_HAS_VTK
+/// Writes the model's state as one ParaView stage (DIR/vtk/<name>_*.vtu|vtp, .pvd collections).
+template <class Model>
+void write_vtk_state(const runner_context& ctx, const std::string& name, const Model& m,
+                     double depth, const std::string& label) {
+  if (!ctx.vtk) return;
+  static std::unique_ptr<fdem::io::vtk_writer> writer;
+  if (!writer) {
+    fdem::io::make_directories(ctx.out + "/vtk");
+    writer = std::make_unique<fdem::io::vtk_writer>(ctx.out + "/vtk", name);
+  }
+  writer->write_stage(m, depth, label);
+}
+#else
+template <class Model>
+void write_vtk_state(const runner_context&, const std::string&, const Model&, double,
+                     const std::string&) {}
+#endif
+
+/// Runs a subcommand body, mapping exceptions to exit codes: bad input (a refused scene or
+/// parameter) 2, anything else (an I/O error, a model that could not run) 1.
+inline int guarded(const char* command, const std::function<int()>& body) {
+  try {
+    return body();
+  } catch (const fdem::invalid_parameter& e) {
+    std::cerr << "fdem " << command << ": " << e.what() << "\n";
+    return exit_bad_input;
+  } catch (const std::exception& e) {
+    std::cerr << "fdem " << command << ": " << e.what() << "\n";
+    return exit_no_answer;
+  }
+}
+
+} // namespace runner
