@@ -47,6 +47,10 @@ fdem_add_test(test_determinism test_determinism.cpp)
 fdem_add_test(test_slope test_slope.cpp)
 fdem_add_test(test_vtk test_vtk.cpp)
 fdem_add_test(test_tilt test_tilt.cpp)
+if(tomlplusplus_FOUND)
+  fdem_add_test(test_scene_file test_scene_file.cpp)
+  target_link_libraries(test_scene_file PRIVATE tomlplusplus::tomlplusplus)
+endif()
 # ---- end of test executables -------------------------------------------------------------------
 
 # ---- VTK files read by VTK ---------------------------------------------------------------------
