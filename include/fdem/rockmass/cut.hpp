@@ -351,9 +351,11 @@ inline geometry::polygon bounding_rectangle(const geometry::polygon& p) {
   return rectangle(lo.x(), lo.y(), hi.x(), hi.y());
 }
 
-/// Rough block count of the arrangement of the sets' planes over the domain: vertices inside
-/// (triples of sets in 3D, pairs in the section), plus the pieces where planes meet the
-/// boundary, plus the convex pieces.
+/// Rough block count of the arrangement of the sets' planes over the domain: the vertices inside
+/// (triples of sets in 3D, pairs in the section), the lines of pairs crossing it (3D) and the
+/// planes crossing it, with Cauchy's mean projections (a convex body's mean projected area is a
+/// quarter of its surface, a convex polygon's mean width its perimeter over pi), plus the
+/// convex pieces. A box of n_1 x n_2 x n_3 cells gets about n_1 n_2 n_3 + 1.5 (n_1 n_2 + ...).
 inline double estimated_pieces(const std::vector<joint_set>& sets,
                                const std::vector<std::size_t>& cutting, const prism_domain& d,
                                bool three_d, std::size_t convex) {
@@ -361,16 +363,17 @@ inline double estimated_pieces(const std::vector<joint_set>& sets,
   for (std::size_t i = 0; i < d.section.size(); ++i)
     perimeter += (d.section[(i + 1) % d.section.size()] - d.section[i]).norm();
   const double area = d.area();
+  const double surface = 2 * area + perimeter * d.length_x;
+  const double width = three_d ? std::sqrt(surface / 3.14159265358979323846) // a sphere's
+                               : perimeter / 3.14159265358979323846;
   double n = static_cast<double>(convex) + 8;
   for (std::size_t a = 0; a < cutting.size(); ++a) {
     const joint_set& A = sets[cutting[a]];
-    const double la =
-        three_d ? 2 * perimeter + static_cast<double>(d.section.size()) * d.length_x : perimeter;
-    n += la / A.spacing;
+    n += width / A.spacing;
     for (std::size_t b = a + 1; b < cutting.size(); ++b) {
       const joint_set& B = sets[cutting[b]];
       const double s2 = A.normal().cross(B.normal()).norm() / (A.spacing * B.spacing);
-      n += (three_d ? 2 * area + perimeter * d.length_x : area) * s2;
+      n += (three_d ? surface / 4 : area) * s2;
       if (three_d)
         for (std::size_t c = b + 1; c < cutting.size(); ++c) {
           const joint_set& C = sets[cutting[c]];

@@ -104,8 +104,22 @@ inline scene_estimate estimate_scene(const scene& s) {
   std::vector<std::size_t> cutting;
   for (std::size_t k = 0; k < sets.size(); ++k)
     if (!e.plane_strain || !detail::normal_to_x(sets[k])) cutting.push_back(k);
-  const std::size_t pieces = s.clip ? convex_pieces(s.section, 0).size() : 1;
-  e.blocks = detail::estimated_pieces(sets, cutting, domain, !e.plane_strain, pieces);
+  if (e.lattice) {
+    // The lattice generators' own estimate (the one their budget check uses).
+    double cell = 1;
+    Eigen::Matrix3d m = Eigen::Matrix3d::Identity();
+    for (std::size_t r = 0; r < cutting.size(); ++r) {
+      cell *= sets[cutting[r]].spacing;
+      m.row(static_cast<int>(r)) = sets[cutting[r]].normal().transpose();
+    }
+    if (e.plane_strain) m.row(2) = Eigen::RowVector3d::UnitX(); // the in-plane pair's det
+    e.blocks = e.plane_strain
+                   ? domain.area() * std::abs(m.determinant()) / cell * 1.1 + 4
+                   : domain.area() * s.length_x * std::abs(m.determinant()) / cell * 1.1 + 8;
+  } else {
+    const std::size_t pieces = s.clip ? convex_pieces(s.section, 0).size() : 1;
+    e.blocks = detail::estimated_pieces(sets, cutting, domain, !e.plane_strain, pieces);
+  }
   e.bytes = e.blocks * (e.plane_strain ? detail::bytes_per_block<plane_strain>()
                                        : detail::bytes_per_block<space_3d>());
   return e;
