@@ -24,6 +24,16 @@ fdem_add_example(fig05 fig05.cpp)
 fdem_add_example(fig06 fig06.cpp)
 # ---- end of example executables ----------------------------------------------------------------
 
+# ---- the fdem runner (scene files: needs toml++) -------------------------------------------------
+# The target is fdem_runner (fdem is the library's); the program is `fdem`, installed in bin/.
+if(tomlplusplus_FOUND)
+  fdem_add_example(fdem_runner runner/main.cpp runner/cmd_check.cpp runner/cmd_run.cpp
+                   runner/cmd_critical_depth.cpp)
+  target_link_libraries(fdem_runner PRIVATE tomlplusplus::tomlplusplus)
+  set_target_properties(fdem_runner PROPERTIES OUTPUT_NAME fdem)
+  install(TARGETS fdem_runner RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()
+
 # ---- bad command lines: every program refuses what an option cannot mean ----------------------
 # fdem_cli_test(<name> <regex> <program> <args>...): the program exits 2 with <regex> on stderr
 # and writes nothing (its --out directory is not created).
@@ -66,4 +76,49 @@ if(FDEM_BUILD_TESTS)
   fdem_cli_test(fig11.fresh_value "fig11: The following argument was not expected: yes" fig11 --fresh yes)
   fdem_cli_test(fig12.resolution_nan "--resolution: 'nan' is not a number" fig12 --resolution nan)
   fdem_cli_test(accuracy_cost.knob_unknown "--knob: 'speed' is not one of" accuracy_cost --knob step_m,speed)
+
+  # The runner: every shipped scene checks; bad scene files and options are refused (exit 2,
+  # nothing written); a small scene runs to an answer and writes its CSV and JSON.
+  if(TARGET fdem_runner)
+    set(scenes ${PROJECT_SOURCE_DIR}/examples/scenes)
+    set(test_scenes ${PROJECT_SOURCE_DIR}/tests/scenes)
+    function(fdem_runner_test name rc stderr_regex)
+      set(out "${CMAKE_CURRENT_BINARY_DIR}/runner_tests/${name}")
+      add_test(NAME runner.${name}
+        COMMAND ${CMAKE_COMMAND} "-DCOMMAND=$<TARGET_FILE:fdem_runner>;${ARGN};--out;${out}"
+                -DEXPECT_RC=${rc} "-DEXPECT_STDERR=${stderr_regex}" ${FDEM_RUNNER_TEST_EXTRA}
+                $<$<EQUAL:${rc},2>:-DNOT_CREATED=${out}>
+                -P ${PROJECT_SOURCE_DIR}/tests/cli/expect_exit.cmake)
+    endfunction()
+    foreach(scene sect41 table1_theta65 benched_four_sets wedge_3d)
+      set(FDEM_RUNNER_TEST_EXTRA "-DEXPECT_STDOUT=blocks .*contacts .*lump points .*time step")
+      fdem_runner_test(check.${scene} 0 "" check ${scenes}/${scene}.toml)
+    endforeach()
+    set(FDEM_RUNNER_TEST_EXTRA "")
+    foreach(cmd check run critical-depth)
+      fdem_runner_test(${cmd}.bad_typo 2
+        "bad_typo.toml:6:1: unknown key 'resolutoin_m' in \\[search\\] \\(did you mean 'resolution_m'\\?\\)"
+        ${cmd} ${test_scenes}/bad_typo.toml)
+    endforeach()
+    fdem_runner_test(run.bad_range 2 "bad_range.toml:7:13: sets\\[1\\].spacing_m = -2 is invalid: must be > 0 m"
+      run ${test_scenes}/bad_range.toml)
+    fdem_runner_test(run.bad_combination 2
+      "damping = none is not compiled into this runner; compiled: \\{mohr_coulomb/local"
+      run ${test_scenes}/bad_combination.toml)
+    fdem_runner_test(check.bad_memory 2 "the domain would hold about [0-9]+ blocks, above the limit"
+      check ${test_scenes}/bad_memory.toml)
+    fdem_runner_test(check.missing_file 2 "File does not exist" check ${test_scenes}/none.toml)
+    fdem_runner_test(check.threads_abc 2 "--threads: 'abc' is not a thread count"
+      check ${scenes}/sect41.toml --threads abc)
+    fdem_runner_test(no_subcommand 2 "^fdem: .*\\(try --help\\)")
+    set(FDEM_RUNNER_TEST_EXTRA "")
+    set(small "${CMAKE_CURRENT_BINARY_DIR}/runner_tests/critical_depth.small_slope")
+    set(FDEM_RUNNER_TEST_EXTRA "-DEXPECT_STDOUT=Ds [0-9.]+ m \\(bracket"
+        "-DCREATED=${small}/critical_depth.csv\;${small}/critical_depth.json")
+    fdem_runner_test(critical_depth.small_slope 0 "" critical-depth ${test_scenes}/small_slope.toml)
+    set(small "${CMAKE_CURRENT_BINARY_DIR}/runner_tests/run.small_slope")
+    set(FDEM_RUNNER_TEST_EXTRA "-DEXPECT_STDOUT=depth 0 m: stable"
+        "-DCREATED=${small}/run.csv\;${small}/run.json")
+    fdem_runner_test(run.small_slope 0 "" run ${test_scenes}/small_slope.toml)
+  endif()
 endif()

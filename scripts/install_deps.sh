@@ -1,12 +1,16 @@
 #!/usr/bin/env bash
 # Installs what fdem needs to build and test on Debian 12, skipping packages already present.
 #   bash scripts/install_deps.sh          # g++ cmake ninja-build pkg-config libeigen3-dev catch2
-#                                         # libbenchmark-dev gnuplot-nox
+#                                         # libbenchmark-dev gnuplot-nox libtomlplusplus-dev
+#                                         # libcli11-dev
 #   bash scripts/install_deps.sh --tsan   # also clang and libomp-dev (for the tsan preset)
 # Runs apt-get update only when something is missing. Works as root, or through sudo if present.
 set -euo pipefail
 
-packages=(g++ cmake ninja-build pkg-config libeigen3-dev catch2 libbenchmark-dev gnuplot-nox)
+# toml++ (scene files) and CLI11 (the runner's and the examples' options) are only for fdem's own
+# programs and tests: the library needs neither.
+packages=(g++ cmake ninja-build pkg-config libeigen3-dev catch2 libbenchmark-dev gnuplot-nox
+  libtomlplusplus-dev libcli11-dev)
 for arg in "$@"; do
   case "$arg" in
     --tsan) packages+=(clang libomp-dev) ;;

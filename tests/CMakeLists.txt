@@ -48,6 +48,7 @@ fdem_add_test(test_slope test_slope.cpp)
 if(tomlplusplus_FOUND)
   fdem_add_test(test_scene_file test_scene_file.cpp)
   target_link_libraries(test_scene_file PRIVATE tomlplusplus::tomlplusplus)
+  target_compile_definitions(test_scene_file PRIVATE FDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
 # ---- end of test executables -------------------------------------------------------------------
 

@@ -1,6 +1,7 @@
 // Scene files: what a valid file parses into (units, defaults, overrides), and the bad-input list
 // of docs/SCENES.md: every case is refused with a message naming the key, the value and what is
 // allowed (line and column for keys). FDEM_PRINT_SCENE_ERRORS=1 prints the table for the docs.
+#include "fdem/excavation/scene_search.hpp"
 #include "fdem/io/scene_file.hpp"
 
 #include <catch2/catch.hpp>
@@ -267,4 +268,151 @@ TEST_CASE("every bad scene file gets its message", "[scene_file]") {
     if (print) std::cout << "| " << c.what << " | `" << m << "` |\n";
   }
   CHECK(n >= 25);
+}
+
+// ---- shipped scenes against the C++ presets -----------------------------------------------------
+
+namespace {
+
+std::string scene_path(const std::string& name) {
+  return std::string(FDEM_SOURCE_DIR) + "/examples/scenes/" + name;
+}
+
+bool same_material(const joint_material& a, const joint_material& b) {
+  return a.normal_stiffness == b.normal_stiffness && a.shear_stiffness == b.shear_stiffness &&
+         a.friction_angle == b.friction_angle && a.cohesion == b.cohesion &&
+         a.tensile_strength == b.tensile_strength && a.name == b.name;
+}
+
+bool same_number(double a, double b) { return a == b || (std::isnan(a) && std::isnan(b)); }
+
+// Every field the build and the search read, compared bitwise (NaN equal to NaN).
+void require_same_scene(const fdem::scene& a, const fdem::scene& b) {
+  CHECK(a.name == b.name);
+  REQUIRE(a.section.size() == b.section.size());
+  for (std::size_t i = 0; i < a.section.size(); ++i)
+    CHECK((a.section[i].x() == b.section[i].x() && a.section[i].y() == b.section[i].y()));
+  CHECK(a.length_x == b.length_x);
+  REQUIRE(a.sets.size() == b.sets.size());
+  for (std::size_t k = 0; k < a.sets.size(); ++k) {
+    INFO("set " << k);
+    const auto &x = a.sets[k], &y = b.sets[k];
+    CHECK(x.name == y.name);
+    CHECK(x.dip == y.dip);
+    CHECK(x.dip_direction == y.dip_direction);
+    CHECK(x.spacing == y.spacing);
+    CHECK(same_number(x.offset, y.offset));
+    CHECK(same_material(x.material, y.material));
+    CHECK(x.persistence.fraction == y.persistence.fraction);
+    CHECK(x.persistence.trace_length == y.persistence.trace_length);
+    CHECK(x.persistence.layout == y.persistence.layout);
+    CHECK(x.persistence.stagger == y.persistence.stagger);
+    CHECK(x.persistence.seed == y.persistence.seed);
+  }
+  CHECK(same_material(a.intact_rock, b.intact_rock));
+  for (int i = 0; i < 3; ++i)
+    CHECK(same_number(a.reference[i], b.reference[i]));
+  CHECK(a.unit_weight == b.unit_weight);
+  CHECK(a.gravity == b.gravity);
+  CHECK(a.clip == b.clip);
+  CHECK(a.min_fraction == b.min_fraction);
+  CHECK(a.dimension == b.dimension);
+  CHECK(a.boundaries.bottom == b.boundaries.bottom);
+  CHECK(a.boundaries.back == b.boundaries.back);
+  CHECK(a.boundaries.front == b.boundaries.front);
+  CHECK(a.boundaries.sides == b.boundaries.sides);
+  CHECK(a.excavation.kind == b.excavation.kind);
+  CHECK(a.excavation.step == b.excavation.step);
+  CHECK(a.excavation.max_depth == b.excavation.max_depth);
+  CHECK(a.excavation.final_depth == b.excavation.final_depth);
+  CHECK(a.excavation.stage_depths == b.excavation.stage_depths);
+  CHECK(a.solver.law == b.solver.law);
+  CHECK(a.solver.damping == b.solver.damping);
+  CHECK(a.solver.damping_coefficient == b.solver.damping_coefficient);
+  CHECK(a.solver.lump_rule == b.solver.lump_rule);
+  CHECK(a.solver.density_scaling == b.solver.density_scaling);
+  CHECK(a.solver.relax.tolerance == b.solver.relax.tolerance);
+  CHECK(a.solver.relax.max_steps == b.solver.relax.max_steps);
+  CHECK(a.solver.relax.energy_window_steps == b.solver.relax.energy_window_steps);
+  CHECK(a.solver.relax.time_step == b.solver.relax.time_step);
+  CHECK(a.search.step == b.search.step);
+  CHECK(a.search.resolution == b.search.resolution);
+  CHECK(a.search.march == b.search.march);
+  CHECK(a.search.march_back == b.search.march_back);
+  REQUIRE(a.slope.has_value() == b.slope.has_value());
+  if (a.slope) {
+    CHECK(a.slope->alpha == b.slope->alpha);
+    CHECK(a.slope->width == b.slope->width);
+    CHECK(a.slope->slope_run == b.slope->slope_run);
+    CHECK(a.slope->base == b.slope->base);
+    CHECK(a.slope->length_x == b.slope->length_x);
+  }
+}
+
+} // namespace
+
+TEST_CASE("the shipped scene files are the C++ presets, value for value", "[scene_file]") {
+  SECTION("sect41") {
+    require_same_scene(io::parse_scene_file(scene_path("sect41.toml")).scene, presets::sect41());
+  }
+  SECTION("table1 theta 65") {
+    require_same_scene(io::parse_scene_file(scene_path("table1_theta65.toml")).scene,
+                       presets::table1(65));
+  }
+  SECTION("benched, four sets") {
+    require_same_scene(io::parse_scene_file(scene_path("benched_four_sets.toml")).scene,
+                       presets::benched_four_sets());
+  }
+  SECTION("3D wedge") {
+    require_same_scene(io::parse_scene_file(scene_path("wedge_3d.toml")).scene,
+                       presets::wedge_3d());
+  }
+}
+
+// The file's model is the preset's, bit for bit: blocks, contacts, lump points, and the state
+// after 200 steps (so `fdem critical-depth` on the file runs the very model `table1 --theta 65`
+// runs: the same Ds, 47 m).
+TEST_CASE("table1_theta65.toml builds the table1 preset's model bit for bit", "[scene_file]") {
+  auto a =
+      prepare_scene<plane_strain>(io::parse_scene_file(scene_path("table1_theta65.toml")).scene);
+  auto b = prepare_scene<plane_strain>(presets::table1(65));
+  auto &ma = a.sm.model, &mb = b.sm.model;
+  REQUIRE(ma.num_blocks() == mb.num_blocks());
+  REQUIRE(ma.num_contacts() == mb.num_contacts());
+  REQUIRE(a.relax.time_step == b.relax.time_step);
+  int differing = 0;
+  for (int i = 0; i < ma.num_blocks(); ++i)
+    if (ma.centroid(i) != mb.centroid(i) || ma.real_mass(i) != mb.real_mass(i) ||
+        ma.fixed_dofs(i) != mb.fixed_dofs(i))
+      ++differing;
+  for (int c = 0; c < ma.num_contacts(); ++c)
+    for (int k = 0; k < plane_strain::points; ++k)
+      if (ma.point_position(c, k) != mb.point_position(c, k) ||
+          ma.point_area(c, k) != mb.point_area(c, k) ||
+          ma.contact_material(c) != mb.contact_material(c))
+        ++differing;
+  auto sa = scene_stepper(a.sm.scene), sb = scene_stepper(b.sm.scene);
+  sa.do_steps(ma, a.relax.time_step, 200);
+  sb.do_steps(mb, b.relax.time_step, 200);
+  for (int i = 0; i < ma.num_blocks(); ++i)
+    if (ma.displacement(i) != mb.displacement(i) || ma.rotation(i) != mb.rotation(i)) ++differing;
+  CHECK(differing == 0);
+}
+
+TEST_CASE("a preset's keys are checked and a file overrides the preset", "[scene_file]") {
+  const auto s =
+      io::parse_scene_string("[preset]\nname = \"table1\"\ntheta_deg = 70\n[solver]\ndamping = "
+                             "\"kinetic\"\n")
+          .scene;
+  CHECK(s.sets[0].dip == deg(70));
+  CHECK(s.solver.damping == solver_spec::kinetic);
+  CHECK_THROWS_WITH(io::parse_scene_string("[preset]\nname = \"table1\"\n", "p.toml"),
+                    "p.toml:1:1: [preset]: theta_deg is required for preset \"table1\"");
+  CHECK_THROWS_WITH(
+      io::parse_scene_string("[preset]\nname = \"table1\"\ntheta_deg = 40\n", "p.toml"),
+      "p.toml:3:13: preset.theta_deg = 40 is invalid: must be in (45, 90) deg");
+  CHECK_THROWS_WITH(
+      io::parse_scene_string("[preset]\nname = \"fig13\"\ntheta_deg = 60\ntheta_dg = 1\n",
+                             "p.toml"),
+      Catch::Contains("unknown key 'theta_dg' in [preset] (did you mean 'theta_deg'?)"));
 }

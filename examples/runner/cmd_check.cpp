@@ -58,9 +58,8 @@ void add_check_command(CLI::App& app, runner_context& ctx, int& exit_status) {
   cmd->callback([&ctx, &exit_status] {
     exit_status = guarded("check", [&ctx] {
       const auto doc = load_scene(ctx);
-      dispatch(doc.scene, [&](auto space, auto, auto) {
-        report<typename decltype(space)::type>(doc, ctx);
-      });
+      dispatch(doc.scene,
+               [&](auto space, auto, auto) { report<typename decltype(space)::type>(doc, ctx); });
       return static_cast<int>(exit_ok);
     });
   });

@@ -29,8 +29,8 @@ int search(const fdem::io::scene_document& doc, runner_context& ctx) {
       .num("ds_m", r.found ? r.depth : NAN)
       .num("deepest_stable_m", r.depth)
       .num("failed_m", r.found ? r.failed_depth : NAN)
-      .add("bracket_m", "[" + json::number(r.depth) + ", " +
-                            json::number(r.found ? r.failed_depth : NAN) + "]")
+      .add("bracket_m",
+           "[" + json::number(r.depth) + ", " + json::number(r.found ? r.failed_depth : NAN) + "]")
       .integer("stages", r.stages)
       .integer("steps", r.steps)
       .str("reason", r.reason);
@@ -43,8 +43,8 @@ int search(const fdem::io::scene_document& doc, runner_context& ctx) {
 
   std::ostringstream os;
   if (r.found)
-    os << "Ds " << r.depth << " m (bracket [" << r.depth << ", " << r.failed_depth << "] m): "
-       << r.reason << "\n";
+    os << "Ds " << r.depth << " m (bracket [" << r.depth << ", " << r.failed_depth
+       << "] m): " << r.reason << "\n";
   else
     os << "no critical depth: " << r.reason << "\n";
   os << "stages " << r.stages << ", steps " << r.steps << ", wall " << wall << " s\n"

@@ -41,7 +41,8 @@ int run(const fdem::io::scene_document& doc, runner_context& ctx, bool through) 
   auto j = summary_head(ctx, doc, "run");
   model_counts(j, p.sm.model);
   j.boolean("through_failure", through);
-  j.integer("stages_planned", status.stages_planned).integer("stages_run", static_cast<long long>(history.size()));
+  j.integer("stages_planned", status.stages_planned)
+      .integer("stages_run", static_cast<long long>(history.size()));
   j.sub("stages", stage_verdicts(history));
   j.num("wall_seconds", wall);
   const std::string csv = write_result(ctx, "run.csv", stage_csv(history));
@@ -49,8 +50,8 @@ int run(const fdem::io::scene_document& doc, runner_context& ctx, bool through) 
 
   std::ostringstream os;
   for (const auto& r : history)
-    os << "depth " << r.depth << " m: " << fdem::to_string(r.relax.verdict) << " ("
-       << r.relax.steps << " steps, " << r.relax.reason << ")\n";
+    os << "depth " << r.depth << " m: " << fdem::to_string(r.relax.verdict) << " (" << r.relax.steps
+       << " steps, " << r.relax.reason << ")\n";
   os << "wall " << wall << " s\nresults " << csv << ", " << js << "\n";
   std::cout << os.str();
   return undecided ? exit_no_answer : exit_ok;

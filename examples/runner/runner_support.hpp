@@ -21,14 +21,14 @@
 
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <functional>
 #include <iomanip>
-#include <memory>
-#include <algorithm>
 #include <iostream>
+#include <memory>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -52,11 +52,11 @@ enum exit_code : int {
 /// What the options every subcommand shares set, and the run's clock.
 struct runner_context {
   std::string scene_path;
-  std::string out;                ///< --out; default results/<scene name>
+  std::string out; ///< --out; default results/<scene name>
   std::string threads_text = "auto";
   bool quiet = false;
   bool vtk = false;
-  std::string command_line;       ///< echoed in the JSON summary
+  std::string command_line; ///< echoed in the JSON summary
   example::stopwatch clock;
   int threads() const { return example::parse_threads(threads_text); }
 };
@@ -73,7 +73,8 @@ inline void add_common_options(CLI::App& cmd, runner_context& ctx) {
   cmd.add_flag("--vtk", ctx.vtk, "also write ParaView files (DIR/vtk)");
 }
 
-// ---- scenes --------------------------------------------------------------------------------------
+// ---- scenes
+// --------------------------------------------------------------------------------------
 
 /// Reads the scene file; throws fdem::io::scene_file_error (bad input) naming what is wrong.
 inline fdem::io::scene_document load_scene(runner_context& ctx) {
@@ -86,12 +87,11 @@ inline fdem::io::scene_document load_scene(runner_context& ctx) {
   return doc;
 }
 
-// ---- compiled combinations ------------------------------------------------------------------------
+// ---- compiled combinations
+// ------------------------------------------------------------------------
 
 /// Type tag.
-template <class T> struct tag {
-  using type = T;
-};
+template <class T> struct tag { using type = T; };
 
 /// One compiled (law, damping) stepper; each runs in plane strain and 3D, in double, with any of
 /// the lump rules (corner, gauss, centre: they only change how the model is built).
@@ -116,7 +116,9 @@ inline const std::vector<combination>& compiled_combinations() {
 }
 
 inline const char* lump_rule_name(fdem::solver_spec::lump_type r) {
-  return r == fdem::solver_spec::corner ? "corner" : r == fdem::solver_spec::gauss ? "gauss" : "centre";
+  return r == fdem::solver_spec::corner  ? "corner"
+         : r == fdem::solver_spec::gauss ? "gauss"
+                                         : "centre";
 }
 inline const char* damping_name(fdem::solver_spec::damping_type d) {
   const char* names[] = {"local", "kinetic", "viscous", "none"};
@@ -158,10 +160,10 @@ template <class F> decltype(auto) dispatch(const fdem::scene& s, F&& f) {
     return in_space(tag<fdem::mohr_coulomb_law>{}, tag<fdem::viscous_damping>{});
   if (s.solver.law == sp::elastic && s.solver.damping == sp::local)
     return in_space(tag<fdem::linear_elastic_law>{}, tag<fdem::local_damping>{});
-  throw fdem::invalid_parameter(std::string("fdem: solver law = ") + law_name(s.solver.law) +
-                                ", damping = " + damping_name(s.solver.damping) +
-                                " is not compiled into this runner; compiled: " +
-                                combinations_list());
+  throw fdem::invalid_parameter(
+      std::string("fdem: solver law = ") + law_name(s.solver.law) +
+      ", damping = " + damping_name(s.solver.damping) +
+      " is not compiled into this runner; compiled: " + combinations_list());
 }
 
 /// The scene's model in Space, built with the scene's lump rule, density-scaled if asked.
@@ -176,7 +178,8 @@ template <class Space> fdem::prepared_scene<Space> prepare(const fdem::scene& s)
   }
 }
 
-// ---- progress ------------------------------------------------------------------------------------
+// ---- progress
+// ------------------------------------------------------------------------------------
 
 /// A progress line on stderr, shown once a run has taken a second and refreshed at most twice a
 /// second (in place on a terminal, a new line every 5 s otherwise); silent with --quiet.
@@ -225,7 +228,8 @@ struct stage_status {
 
 /// The compiled stepper with a progress line: counts relaxations (reset()) and steps, and
 /// reports them with the force ratio of the last check.
-template <class Law, class Damping> class progress_stepper : public fdem::dynamic_relaxation<Law, Damping> {
+template <class Law, class Damping>
+class progress_stepper : public fdem::dynamic_relaxation<Law, Damping> {
   using base = fdem::dynamic_relaxation<Law, Damping>;
 
 public:
@@ -273,7 +277,8 @@ private:
   stage_status* status_;
 };
 
-// ---- JSON and CSV --------------------------------------------------------------------------------
+// ---- JSON and CSV
+// --------------------------------------------------------------------------------
 
 /// A JSON value written as text: objects keep their insertion order; NaN and infinities become
 /// null (JSON has no such numbers).
@@ -318,7 +323,8 @@ public:
     std::string out = open_;
     for (std::size_t i = 0; i < items_.size(); ++i)
       out += (i ? ",\n" : "\n") + pad + items_[i];
-    return out + (items_.empty() ? "" : "\n" + std::string(static_cast<std::size_t>(indent), ' ')) + close_;
+    return out + (items_.empty() ? "" : "\n" + std::string(static_cast<std::size_t>(indent), ' ')) +
+           close_;
   }
 
 private:
@@ -364,9 +370,9 @@ inline std::string stage_csv(const std::vector<fdem::stage_record>& history) {
                    "max_displacement_m,moving_blocks,slip_points,wall_s");
   int k = 0;
   for (const auto& r : history)
-    out.row(++k, r.depth, fdem::to_string(r.relax.verdict), r.removed, r.relax.steps,
-            r.relax.ratio, r.relax.kinetic_ratio, r.relax.max_displacement,
-            r.relax.moving_blocks.size(), r.relax.slipping_points.size(), r.relax.wall_seconds);
+    out.row(++k, r.depth, fdem::to_string(r.relax.verdict), r.removed, r.relax.steps, r.relax.ratio,
+            r.relax.kinetic_ratio, r.relax.max_displacement, r.relax.moving_blocks.size(),
+            r.relax.slipping_points.size(), r.relax.wall_seconds);
   return out.text();
 }
 

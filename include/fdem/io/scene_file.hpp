@@ -10,6 +10,7 @@
 #include "fdem/geometry/polygon.hpp"
 #include "fdem/io/toml_reader.hpp"
 #include "fdem/rockmass/material.hpp"
+#include "fdem/scene/presets.hpp"
 #include "fdem/scene/scene.hpp"
 
 #include <cerrno>
@@ -56,9 +57,42 @@ struct scene_preset {
   std::function<fdem::scene(toml_table_reader&)> make;
 };
 
-/// The registry of presets; fdem/io/scene_presets_file.hpp fills it with the library's.
+/// The presets a file may start from (fdem/scene/presets.hpp) and the keys of their [preset]
+/// table; a program may add its own to this list before parsing.
 inline std::vector<scene_preset>& scene_presets() {
-  static std::vector<scene_preset> presets;
+  static std::vector<scene_preset> presets{
+      {"sect41",
+       "the Sect. 4.1 slope (Figs. 3-6): Fig. 2 at alpha 45 deg, theta 65 deg, set 1 "
+       "a joint of cohesion cohesion_mpa (0.13), sets 2-3 intact",
+       [](toml_table_reader& r) {
+         return presets::sect41({},
+                                r.number("cohesion_mpa", 0.13, value_range::non_negative(), "MPa"));
+       }},
+      {"table1",
+       "Table 1 at theta_deg (required): three sets of joints, c 0.2 MPa, phi 30 deg, "
+       "tensile_mpa (0.6), stages every resolution_m (1)",
+       [](toml_table_reader& r) {
+         if (!r.has("theta_deg")) r.fail_table("theta_deg is required for preset \"table1\"");
+         const double theta = r.number("theta_deg", 65, {45, 90, true, true}, "deg");
+         const double res = r.number("resolution_m", 1.0, value_range::positive(), "m");
+         const double t = r.number("tensile_mpa", 0.6, value_range::non_negative(), "MPa");
+         return presets::table1(theta, res, t);
+       }},
+      {"fig13",
+       "Fig. 13 at theta_deg (required): one set of joints of cohesion cohesion_mpa "
+       "(0.13), search resolution resolution_m (0.5)",
+       [](toml_table_reader& r) {
+         if (!r.has("theta_deg")) r.fail_table("theta_deg is required for preset \"fig13\"");
+         const double theta = r.number("theta_deg", 65, {45, 90, true, true}, "deg");
+         const double res = r.number("resolution_m", 0.5, value_range::positive(), "m");
+         const double c = r.number("cohesion_mpa", 0.13, value_range::non_negative(), "MPa");
+         return presets::fig13(theta, res, c);
+       }},
+      {"benched_four_sets", "a 3D benched cut with four joint sets (not uniform along x)",
+       [](toml_table_reader&) { return presets::benched_four_sets(); }},
+      {"wedge_3d", "a 3D wedge of two sets under a 70 deg face",
+       [](toml_table_reader&) { return presets::wedge_3d(); }},
+  };
   return presets;
 }
 
