@@ -22,6 +22,8 @@ fdem_add_example(fig03 fig03.cpp)
 fdem_add_example(fig04 fig04.cpp)
 fdem_add_example(fig05 fig05.cpp)
 fdem_add_example(fig06 fig06.cpp)
+fdem_add_example(vtk_slope vtk_slope.cpp)
+fdem_add_example(table4 table4.cpp)
 # ---- end of example executables ----------------------------------------------------------------
 
 # ---- the fdem runner (scene files: needs toml++) -------------------------------------------------
@@ -45,7 +47,8 @@ if(FDEM_BUILD_TESTS)
               -DEXPECT_RC=2 "-DEXPECT_STDERR=${regex}" "-DNOT_CREATED=${out}"
               -P ${PROJECT_SOURCE_DIR}/tests/cli/expect_exit.cmake)
   endfunction()
-  foreach(p fig03 fig04 fig05 fig06 fig07 fig08 fig09 fig10 fig11 fig12 fig13 table1 accuracy_cost)
+  foreach(p fig03 fig04 fig05 fig06 fig07 fig08 fig09 fig10 fig11 fig12 fig13 table1 table4
+            vtk_slope accuracy_cost)
     fdem_cli_test(${p}.threads_abc "${p}: --threads: 'abc' is not a thread count" ${p} --threads abc)
     fdem_cli_test(${p}.threads_2x "--threads: '2x' is not a thread count" ${p} --threads 2x)
     fdem_cli_test(${p}.threads_0 "--threads: '0' is not a thread count: give an integer in \\[1, 4096\\] or auto" ${p} --threads 0)
@@ -75,6 +78,12 @@ if(FDEM_BUILD_TESTS)
   fdem_cli_test(fig10.parallel_word "--parallel: 'all' is not one of" fig10 --parallel all)
   fdem_cli_test(fig11.fresh_value "fig11: The following argument was not expected: yes" fig11 --fresh yes)
   fdem_cli_test(fig12.resolution_nan "--resolution: 'nan' is not a number" fig12 --resolution nan)
+  fdem_cli_test(table4.sensitivity_word "--sensitivity: 'yes' is not one of 0\\|1" table4 --sensitivity yes)
+  fdem_cli_test(table4.parallel_word "--parallel: 'x' is not one of" table4 --parallel x)
+  fdem_cli_test(vtk_slope.step_zero "--step: 0 is out of range: must be > 0 m" vtk_slope --step 0)
+  fdem_cli_test(vtk_slope.to_text "--to: 'far' is not a number" vtk_slope --to far)
+  fdem_cli_test(vtk_slope.encoding_word "--encoding: 'xml' is not one of auto\\|ascii\\|binary" vtk_slope --encoding xml)
+  fdem_cli_test(vtk_slope.space_word "--space: '2d' is not one of plane_strain\\|3d" vtk_slope --space 2d)
   fdem_cli_test(accuracy_cost.knob_unknown "--knob: 'speed' is not one of" accuracy_cost --knob step_m,speed)
 
   # The runner: every shipped scene checks; bad scene files and options are refused (exit 2,

@@ -38,7 +38,7 @@ template <class Space> void report(const fdem::io::scene_document& doc, const ru
   row("lump points") << static_cast<long long>(m.num_contacts()) * Space::points << "\n";
   os << std::setprecision(3);
   row("memory") << bytes / (1024.0 * 1024.0) << " MiB (the library's estimate, "
-                << fdem::detail::bytes_per_block<Space>() << " bytes a block)\n";
+                << static_cast<long>(fdem::detail::bytes_per_block<Space>()) << " bytes a block)\n";
   row("time step") << dt << " s (stable limit " << stable << " s"
                    << (s.solver.density_scaling ? ", density-scaled slivers" : "") << ")\n";
   row("stages") << plan.size() + 1 << " (depth 0 and " << plan.size() << " excavation stages)\n";

@@ -318,13 +318,16 @@ public:
   json& integer(const std::string& key, long long v) { return add(key, std::to_string(v)); }
   json& boolean(const std::string& key, bool v) { return add(key, v ? "true" : "false"); }
   json& sub(const std::string& key, const json& v) { return add(key, v.text()); }
-  std::string text(int indent = 0) const {
-    const std::string pad(static_cast<std::size_t>(indent + 2), ' ');
+  /// The value as text; nested values are indented under their key.
+  std::string text() const {
     std::string out = open_;
-    for (std::size_t i = 0; i < items_.size(); ++i)
-      out += (i ? ",\n" : "\n") + pad + items_[i];
-    return out + (items_.empty() ? "" : "\n" + std::string(static_cast<std::size_t>(indent), ' ')) +
-           close_;
+    for (std::size_t i = 0; i < items_.size(); ++i) {
+      std::string item;
+      for (const char c : items_[i])
+        item += c == '\n' ? std::string("\n  ") : std::string(1, c);
+      out += (i ? ",\n  " : "\n  ") + item;
+    }
+    return out + (items_.empty() ? "" : "\n") + close_;
   }
 
 private:
@@ -383,7 +386,7 @@ inline json stage_verdicts(const std::vector<fdem::stage_record>& history) {
     json e = json::object();
     e.num("depth_m", r.depth).str("verdict", fdem::to_string(r.relax.verdict));
     e.integer("steps", r.relax.steps).str("reason", r.relax.reason);
-    a.add("", e.text(4));
+    a.add("", e.text());
   }
   return a;
 }
