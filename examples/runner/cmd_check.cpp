@@ -38,7 +38,7 @@ template <class Space> void report(const fdem::io::scene_document& doc, const ru
   row("lump points") << static_cast<long long>(m.num_contacts()) * Space::points << "\n";
   os << std::setprecision(3);
   row("memory") << bytes / (1024.0 * 1024.0) << " MiB (the library's estimate, "
-                << fdem::detail::bytes_per_block<Space>() << " bytes a block)\n";
+                << static_cast<long>(fdem::detail::bytes_per_block<Space>()) << " bytes a block)\n";
   row("time step") << dt << " s (stable limit " << stable << " s"
                    << (s.solver.density_scaling ? ", density-scaled slivers" : "") << ")\n";
   row("stages") << plan.size() + 1 << " (depth 0 and " << plan.size() << " excavation stages)\n";
@@ -58,9 +58,8 @@ void add_check_command(CLI::App& app, runner_context& ctx, int& exit_status) {
   cmd->callback([&ctx, &exit_status] {
     exit_status = guarded("check", [&ctx] {
       const auto doc = load_scene(ctx);
-      dispatch(doc.scene, [&](auto space, auto, auto) {
-        report<typename decltype(space)::type>(doc, ctx);
-      });
+      dispatch(doc.scene,
+               [&](auto space, auto, auto) { report<typename decltype(space)::type>(doc, ctx); });
       return static_cast<int>(exit_ok);
     });
   });
