@@ -141,6 +141,7 @@ public:
     while (!open_.empty())
       close();
     if (binary_) {
+      xml_.reserve(xml_.size() + appended_.size() + 64); // one copy of the (large) appended data
       xml_ += "  <AppendedData encoding=\"raw\">\n   _";
       xml_ += appended_;
       xml_ += "\n  </AppendedData>\n";
