@@ -2,13 +2,16 @@
 # Installs what fdem needs to build and test on Debian 12, skipping packages already present.
 #   bash scripts/install_deps.sh          # g++ cmake ninja-build pkg-config libeigen3-dev catch2
 #                                         # libbenchmark-dev gnuplot-nox python3-vtk9
+#                                         # libtomlplusplus-dev libcli11-dev
 #   bash scripts/install_deps.sh --tsan   # also clang and libomp-dev (for the tsan preset)
 # Runs apt-get update only when something is missing. Works as root, or through sudo if present.
 set -euo pipefail
 
 # python3-vtk9: the VTK reader test (tests/vtk/check_vtk.py) reads fdem's VTK files with VTK.
+# toml++ (scene files) and CLI11 (the runner's and the examples' options) are only for fdem's own
+# programs and tests: the library needs neither.
 packages=(g++ cmake ninja-build pkg-config libeigen3-dev catch2 libbenchmark-dev gnuplot-nox
-  python3-vtk9)
+  python3-vtk9 libtomlplusplus-dev libcli11-dev)
 for arg in "$@"; do
   case "$arg" in
     --tsan) packages+=(clang libomp-dev) ;;
