@@ -27,15 +27,9 @@ int main(int argc, char** argv) try {
   const double step =
       step_text.empty() ? (opt.quick ? 8.0 : 4.0) : example::number("--step", step_text);
   const double to = to_text.empty() ? 40.0 : example::number("--to", to_text);
-  io::vtk_options vo;
-  if (encoding == "ascii")
-    vo.encoding = io::vtk_encoding::ascii;
-  else if (encoding == "binary")
-    vo.encoding = io::vtk_encoding::binary;
-  else if (encoding != "auto")
-    throw std::invalid_argument("--encoding = '" + encoding + "': use auto, ascii or binary");
-  if (space != "plane_strain" && space != "3d")
-    throw std::invalid_argument("--space = '" + space + "': use plane_strain or 3d");
+  io::vtk_options vo; // --encoding and --space are checked by their validators
+  if (encoding != "auto")
+    vo.encoding = encoding == "ascii" ? io::vtk_encoding::ascii : io::vtk_encoding::binary;
 
   const example::dem_settings d;
   const auto s = example::sect41_scene(d);
