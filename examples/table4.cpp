@@ -7,6 +7,7 @@
 #include "common/slope_support.hpp"
 
 #include "fdem/integrate/tilt.hpp"
+#include "fdem/io/vtk.hpp"
 #include "fdem/scene/tilt_table.hpp"
 
 #include <algorithm>
@@ -45,11 +46,21 @@ struct case_outcome {
   model<plane_strain> m;
 };
 
-case_outcome run_case(const tilt_slope& s, bool fresh) {
+/// The march of slope `s`; with `fresh`, the fresh-model bisection too; with a `vtk_dir`, the
+/// stable angles and the state at failure as ParaView files (timestep = beta in degrees).
+case_outcome run_case(const tilt_slope& s, bool fresh, const std::string& vtk_dir = {}) {
   auto m = build_tilt_model(s);
   dynamic_relaxation<mohr_coulomb_law, local_damping> st;
   const auto opt = tilt_settings();
-  auto r = tilt_until_failure(st, m, opt);
+  std::optional<io::vtk_writer> vtk;
+  if (!vtk_dir.empty()) vtk.emplace(vtk_dir, s.name);
+  auto r = tilt_until_failure(st, m, opt, [&](const tilt_stage& stage, const auto& model) {
+    if (vtk && stage.relax.verdict == verdict::stable)
+      vtk->write_stage(model, stage.beta * to_deg, "stable");
+  });
+  if (vtk && r.failed)
+    vtk->write_stage(m, r.failure_angle * to_deg,
+                     std::string("failed: ") + to_string(r.kinematics.mode));
   double f = NAN;
   long fs = 0;
   if (fresh && r.failed) {
@@ -180,7 +191,7 @@ int main(int argc, char** argv) try {
   const auto mode = example::run_jobs(n, cost, parallel_text, [&](std::size_t i) {
     const bool main_case = i < 5;
     const auto s = main_case ? paper_tilt_case(static_cast<int>(i) + 1) : variants[i - 5].slope;
-    outcome[i].emplace(run_case(s, main_case));
+    outcome[i].emplace(run_case(s, main_case, main_case ? dir + "/vtk" : std::string()));
     if (main_case) {
       const auto& o = *outcome[i];
       example::say("case " + std::to_string(i + 1) + ": failed at " +
@@ -240,7 +251,8 @@ int main(int argc, char** argv) try {
     ts.print();
   }
   std::cout << "CSV " << dir << "/table4.csv" << (sensitivity ? ", table4_sensitivity.csv" : "")
-            << ", plots " << dir << "/fig15_case*.png\njobs: " << fdem::sweep::to_string(mode)
+            << ", plots " << dir << "/fig15_case*.png, ParaView " << dir
+            << "/vtk/case*_blocks.pvd\njobs: " << fdem::sweep::to_string(mode)
             << "; wall time: " << clock.seconds() << " s\n";
   return 0;
 } catch (const std::exception& e) {

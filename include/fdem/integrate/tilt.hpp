@@ -189,12 +189,19 @@ void develop(Stepper& stepper, Model& m, tilt_result& res, const tilt_options& o
   res.steps += res.developed.steps;
 }
 
+/// Observer of the march that does nothing.
+struct no_tilt_observer {
+  template <class Model> void operator()(const tilt_stage&, const Model&) const {}
+};
+
 /// Tilts `m` from rest: relaxes at `opt.start`, raises beta by `coarse_step` with the state
 /// carried until a step is not stable (failed, or undecided within the budget), then goes back
 /// to the last stable state and marches at `resolution` to the first angle that is not stable.
-/// The model is left in the state at the end of that step.
-template <class Stepper, class Model>
-tilt_result tilt_until_failure(Stepper& stepper, Model& m, const tilt_options& opt = {}) {
+/// The model is left in the state at the end of that step. `after(stage, model)` is called once
+/// each angle is relaxed (before a failed coarse step is undone).
+template <class Stepper, class Model, class After = no_tilt_observer>
+tilt_result tilt_until_failure(Stepper& stepper, Model& m, const tilt_options& opt = {},
+                               After&& after = After{}) {
   opt.validate();
   tilt_result res;
   const double moving = opt.relax.moving_fraction * failure_distance_of(m, opt.relax);
@@ -202,6 +209,7 @@ tilt_result tilt_until_failure(Stepper& stepper, Model& m, const tilt_options& o
     tilt_stage s{beta, relax_at_angle(stepper, m, beta, opt)};
     res.steps += s.relax.steps;
     res.stages.push_back(s);
+    after(static_cast<const tilt_stage&>(s), static_cast<const Model&>(m));
     return s.relax.verdict == verdict::stable;
   };
   if (!run(opt.start)) {
