@@ -159,7 +159,9 @@ TEST_CASE("Table 2's cases fail in the paper's modes", "[tilt]") {
 TEST_CASE("tilt scenes and options refuse bad input with the key named", "[tilt]") {
   auto s = fdem::paper_tilt_case(2);
   s.height = 0.45;
-  CHECK_THROWS_WITH(fdem::build_tilt_blocks(s), Catch::Contains("tilt_slope.front.block_height"));
+  CHECK_THROWS_WITH(
+      fdem::build_tilt_blocks(s),
+      Catch::Contains("tilt_slope.height [m] (in layers of tilt_slope.front.block_height)"));
   s = fdem::paper_tilt_case(2);
   s.front.length = 0.4; // a staircase of 5 layers needs 0.5 m of big blocks
   CHECK_THROWS_WITH(fdem::build_tilt_blocks(s), Catch::Contains("too short"));

@@ -108,7 +108,8 @@ inline void check_part(const tilt_part& p, const char* which, double height) {
   require_positive((w + ".block_length [m]").c_str(), p.block_length);
   require_positive((w + ".block_height [m]").c_str(), p.block_height);
   require_positive((w + ".length [m]").c_str(), p.length);
-  whole_count((w + ".block_height [m] (slope height over it)").c_str(), height, p.block_height);
+  whole_count(("tilt_slope.height [m] (in layers of " + w + ".block_height)").c_str(), height,
+              p.block_height);
   const double half = p.joints == tilt_joints::stepped ? 0.5 * p.block_length : p.block_length;
   whole_count((w + ".length [m]").c_str(), p.length, half);
 }
