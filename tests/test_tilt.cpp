@@ -65,7 +65,10 @@ TEST_CASE("a single block slides at beta = phi: c = 2.14 Pa adds 0.04 deg", "[ti
   CHECK((beta_star - phi) * to_deg == Approx(0.042).margin(0.002));
   auto m = fdem::build_tilt_model(s);
   stepper st;
-  const auto r = fdem::tilt_until_failure(st, m, schedule(20, 1, 0.1));
+  std::size_t observed = 0;
+  const auto r = fdem::tilt_until_failure(
+      st, m, schedule(20, 1, 0.1), [&](const fdem::tilt_stage&, const auto&) { ++observed; });
+  CHECK(observed == r.stages.size());
   INFO("beta* = " << beta_star * to_deg << " deg, first failed " << r.failure_angle * to_deg
                   << ", last stable " << r.last_stable * to_deg << " (" << r.reason << ")");
   REQUIRE(r.failed);
@@ -73,6 +76,13 @@ TEST_CASE("a single block slides at beta = phi: c = 2.14 Pa adds 0.04 deg", "[ti
   CHECK(r.last_stable * to_deg == Approx(r.failure_angle * to_deg - 0.1).margin(1e-6));
   CHECK(r.kinematics.mode == fdem::failure_mode::sliding);
   CHECK(r.kinematics.motion[1] == fdem::block_motion::slides);
+  // Fresh models tilted at once bisect to the same threshold: the bracket's upper end is above
+  // beta* and within the resolution of it.
+  auto fresh = fdem::build_tilt_model(s);
+  const double f =
+      fdem::bisect_failure_angle(st, fresh, fdem::deg(25), fdem::deg(27), schedule(20, 1, 0.1));
+  CHECK(f > beta_star);
+  CHECK(f - beta_star <= fdem::deg(0.1));
 }
 
 TEST_CASE("a free column b x h topples at tan(beta) = b/h through the tilting path", "[tilt]") {
