@@ -178,9 +178,11 @@ template <class Model> double failure_distance_of(const Model& m, const relax_op
 
 /// A step that failed by energy (kinetic energy rising) before any block went far: runs on at
 /// the same angle, without the energy criterion, until a block passes the failure distance (or
-/// the budget is spent), so that the mechanism is developed when its kinematics are read.
+/// the budget is spent), so that the mechanism is developed when its kinematics are read. Ends
+/// `stable` if the alarm was false.
 template <class Stepper, class Model>
 void develop(Stepper& stepper, Model& m, tilt_result& res, const tilt_options& opt) {
+  res.developed = relax_result{};
   const auto& last = res.stages.back().relax;
   if (last.diverged || last.max_displacement >= failure_distance_of(m, opt.relax)) return;
   relax_options more = opt.relax;
@@ -225,21 +227,23 @@ tilt_result tilt_until_failure(Stepper& stepper, Model& m, const tilt_options& o
       const double beta = stable + i * step;
       if (beta > opt.max_angle + 1e-12) {
         res.reason = "stable up to tilt_options.max_angle";
-        res.last_stable = stable;
+        res.last_stable = beta - step;
         return res;
       }
       const auto before = m.save();
       if (run(beta)) continue;
-      stable = beta - step;
       if (step == opt.resolution || opt.coarse_step == opt.resolution) {
+        develop(stepper, m, res, opt);
+        // An energy alarm that settles once run on was no failure: the march goes on.
+        if (res.developed.verdict == verdict::stable) continue;
         res.failed = true;
         res.failure_angle = beta;
-        res.last_stable = stable;
+        res.last_stable = beta - step;
         res.reason = res.stages.back().relax.reason;
-        develop(stepper, m, res, opt);
         res.kinematics = classify_motion(m, before, moving, opt);
         return res;
       }
+      stable = beta - step;
       m.restore(before);
       break;
     }
