@@ -175,11 +175,11 @@ int main(int argc, char** argv) try {
   const auto opt = example::parse_with(
       argc, argv, "table4",
       {{"--sensitivity", "1 = also run the geometry sensitivity table (default 1; 0 with --quick)",
-        &sens_text},
-       {"--parallel", example::parallel_help(), &parallel_text}});
+        &sens_text, example::one_of({"0", "1"})},
+       {"--parallel", example::parallel_help(), &parallel_text,
+        example::one_of({"auto", "across", "inside"})}});
   example::apply_threads(opt);
-  const bool sensitivity =
-      sens_text.empty() ? !opt.quick : example::number("--sensitivity", sens_text) != 0;
+  const bool sensitivity = sens_text.empty() ? !opt.quick : sens_text == "1";
   const std::string dir = opt.out;
   const auto variants = sensitivity ? sensitivity_variants() : std::vector<variant>{};
   // Jobs 0-4: the five cases with their fresh bisections; then the sensitivity runs.

@@ -50,6 +50,9 @@ fdem_add_test(test_tilt test_tilt.cpp)
 if(tomlplusplus_FOUND)
   fdem_add_test(test_scene_file test_scene_file.cpp)
   target_link_libraries(test_scene_file PRIVATE tomlplusplus::tomlplusplus)
+  fdem_add_test(test_tilt_file test_tilt_file.cpp)
+  target_link_libraries(test_tilt_file PRIVATE tomlplusplus::tomlplusplus)
+  target_compile_definitions(test_tilt_file PRIVATE FDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
 # ---- end of test executables -------------------------------------------------------------------
 

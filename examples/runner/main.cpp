@@ -4,6 +4,7 @@
 #include "cmd_check.hpp"
 #include "cmd_critical_depth.hpp"
 #include "cmd_run.hpp"
+#include "cmd_tilt.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app("fdem " + std::string(fdem::version()) +
@@ -20,6 +21,7 @@ int main(int argc, char** argv) {
   runner::add_check_command(app, ctx, status);
   runner::add_run_command(app, ctx, status);
   runner::add_critical_depth_command(app, ctx, status);
+  runner::add_tilt_command(app, ctx, status);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
