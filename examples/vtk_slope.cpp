@@ -15,10 +15,14 @@ int main(int argc, char** argv) try {
   std::string step_text, to_text, encoding = "auto", space = "plane_strain";
   const auto opt = example::parse_with(
       argc, argv, "vtk_slope",
-      {{"--step", "m, stage depth step (default 4; 8 with --quick)", &step_text},
-       {"--to", "m, deepest stage (default 40: past the first failure, near 35 m)", &to_text},
-       {"--encoding", "auto (binary above 2000 blocks), ascii or binary", &encoding},
-       {"--space", "plane_strain (default) or 3d (the same section, 50 m along x)", &space}});
+      {{"--step", "m, stage depth step (default 4; 8 with --quick)", &step_text,
+        example::positive("m")},
+       {"--to", "m, deepest stage (default 40: past the first failure, near 35 m)", &to_text,
+        example::positive("m")},
+       {"--encoding", "auto (binary above 2000 blocks), ascii or binary", &encoding,
+        example::one_of({"auto", "ascii", "binary"})},
+       {"--space", "plane_strain (default) or 3d (the same section, 50 m along x)", &space,
+        example::one_of({"plane_strain", "3d"})}});
   example::apply_threads(opt);
   const double step =
       step_text.empty() ? (opt.quick ? 8.0 : 4.0) : example::number("--step", step_text);
