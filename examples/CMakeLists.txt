@@ -30,7 +30,7 @@ fdem_add_example(table4 table4.cpp)
 # The target is fdem_runner (fdem is the library's); the program is `fdem`, installed in bin/.
 if(tomlplusplus_FOUND)
   fdem_add_example(fdem_runner runner/main.cpp runner/cmd_check.cpp runner/cmd_run.cpp
-                   runner/cmd_critical_depth.cpp)
+                   runner/cmd_critical_depth.cpp runner/cmd_tilt.cpp)
   target_link_libraries(fdem_runner PRIVATE tomlplusplus::tomlplusplus)
   set_target_properties(fdem_runner PROPERTIES OUTPUT_NAME fdem)
   install(TARGETS fdem_runner RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
@@ -129,5 +129,14 @@ if(FDEM_BUILD_TESTS)
     set(FDEM_RUNNER_TEST_EXTRA "-DEXPECT_STDOUT=depth 0 m: stable"
         "-DCREATED=${small}/run.csv\;${small}/run.json")
     fdem_runner_test(run.small_slope 0 "" run ${test_scenes}/small_slope.toml)
+    set(tilt "${CMAKE_CURRENT_BINARY_DIR}/runner_tests/tilt.case2")
+    set(FDEM_RUNNER_TEST_EXTRA "-DEXPECT_STDOUT=failed at beta 26.10 deg .*sliding"
+        "-DCREATED=${tilt}/tilt.csv\;${tilt}/tilt_blocks.csv\;${tilt}/tilt.json")
+    fdem_runner_test(tilt.case2 0 "" tilt ${scenes}/tilt_case2.toml --quiet)
+    set(FDEM_RUNNER_TEST_EXTRA "")
+    fdem_runner_test(tilt.bad_typo 2
+      "bad_tilt_typo.toml:6:1: unknown key 'frcition_deg' in \\[tilt\\] \\(did you mean 'friction_deg'\\?\\)"
+      tilt ${test_scenes}/bad_tilt_typo.toml)
+    fdem_runner_test(tilt.not_a_tilt_file 2 "no \\[tilt\\] table" tilt ${scenes}/sect41.toml)
   endif()
 endif()

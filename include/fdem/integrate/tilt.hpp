@@ -178,9 +178,11 @@ template <class Model> double failure_distance_of(const Model& m, const relax_op
 
 /// A step that failed by energy (kinetic energy rising) before any block went far: runs on at
 /// the same angle, without the energy criterion, until a block passes the failure distance (or
-/// the budget is spent), so that the mechanism is developed when its kinematics are read.
+/// the budget is spent), so that the mechanism is developed when its kinematics are read. Ends
+/// `stable` if the alarm was false.
 template <class Stepper, class Model>
 void develop(Stepper& stepper, Model& m, tilt_result& res, const tilt_options& opt) {
+  res.developed = relax_result{};
   const auto& last = res.stages.back().relax;
   if (last.diverged || last.max_displacement >= failure_distance_of(m, opt.relax)) return;
   relax_options more = opt.relax;
@@ -189,12 +191,19 @@ void develop(Stepper& stepper, Model& m, tilt_result& res, const tilt_options& o
   res.steps += res.developed.steps;
 }
 
+/// Observer of the march that does nothing.
+struct no_tilt_observer {
+  template <class Model> void operator()(const tilt_stage&, const Model&) const {}
+};
+
 /// Tilts `m` from rest: relaxes at `opt.start`, raises beta by `coarse_step` with the state
 /// carried until a step is not stable (failed, or undecided within the budget), then goes back
 /// to the last stable state and marches at `resolution` to the first angle that is not stable.
-/// The model is left in the state at the end of that step.
-template <class Stepper, class Model>
-tilt_result tilt_until_failure(Stepper& stepper, Model& m, const tilt_options& opt = {}) {
+/// The model is left in the state at the end of that step. `after(stage, model)` is called once
+/// each angle is relaxed (before a failed coarse step is undone).
+template <class Stepper, class Model, class After = no_tilt_observer>
+tilt_result tilt_until_failure(Stepper& stepper, Model& m, const tilt_options& opt = {},
+                               After&& after = After{}) {
   opt.validate();
   tilt_result res;
   const double moving = opt.relax.moving_fraction * failure_distance_of(m, opt.relax);
@@ -202,6 +211,7 @@ tilt_result tilt_until_failure(Stepper& stepper, Model& m, const tilt_options& o
     tilt_stage s{beta, relax_at_angle(stepper, m, beta, opt)};
     res.steps += s.relax.steps;
     res.stages.push_back(s);
+    after(static_cast<const tilt_stage&>(s), static_cast<const Model&>(m));
     return s.relax.verdict == verdict::stable;
   };
   if (!run(opt.start)) {
@@ -217,21 +227,23 @@ tilt_result tilt_until_failure(Stepper& stepper, Model& m, const tilt_options& o
       const double beta = stable + i * step;
       if (beta > opt.max_angle + 1e-12) {
         res.reason = "stable up to tilt_options.max_angle";
-        res.last_stable = stable;
+        res.last_stable = beta - step;
         return res;
       }
       const auto before = m.save();
       if (run(beta)) continue;
-      stable = beta - step;
       if (step == opt.resolution || opt.coarse_step == opt.resolution) {
+        develop(stepper, m, res, opt);
+        // An energy alarm that settles once run on was no failure: the march goes on.
+        if (res.developed.verdict == verdict::stable) continue;
         res.failed = true;
         res.failure_angle = beta;
-        res.last_stable = stable;
+        res.last_stable = beta - step;
         res.reason = res.stages.back().relax.reason;
-        develop(stepper, m, res, opt);
         res.kinematics = classify_motion(m, before, moving, opt);
         return res;
       }
+      stable = beta - step;
       m.restore(before);
       break;
     }
