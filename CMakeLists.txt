@@ -27,6 +27,8 @@ option(FDEM_USE_OPENMP "Link OpenMP when it is found (otherwise fdem runs serial
 option(FDEM_BUILD_TESTS "Build the fdem tests" ${FDEM_IS_TOP_LEVEL})
 option(FDEM_BUILD_BENCHMARKS "Build the fdem benchmarks" ${FDEM_IS_TOP_LEVEL})
 option(FDEM_BUILD_EXAMPLES "Build the fdem examples" ${FDEM_IS_TOP_LEVEL})
+option(FDEM_USE_MPI "Build the MPI sweep runner (fdem::mpi, fdem/sweep/mpi_runner.hpp) and its tests"
+       OFF)
 option(FDEM_WARNINGS_AS_ERRORS "Add -Werror to fdem's own tests, benchmarks and examples" OFF)
 option(FDEM_NATIVE "Add -march=native to fdem's tests, benchmarks and examples (never exported)"
        OFF)
@@ -72,6 +74,28 @@ target_link_libraries(fdem INTERFACE Eigen3::Eigen)
 if(FDEM_HAS_OPENMP)
   target_link_libraries(fdem INTERFACE OpenMP::OpenMP_CXX)
   target_compile_definitions(fdem INTERFACE FDEM_HAS_OPENMP=1)
+endif()
+
+# MPI is optional and never on fdem::fdem: fdem::mpi adds it for code that includes
+# fdem/sweep/mpi_runner.hpp (the sweep examples use it when it exists).
+set(FDEM_HAS_MPI OFF)
+if(FDEM_USE_MPI)
+  find_package(MPI COMPONENTS CXX)
+  if(NOT MPI_CXX_FOUND)
+    message(FATAL_ERROR "fdem: FDEM_USE_MPI=ON but no MPI was found (Debian: apt-get install "
+                        "libopenmpi-dev openmpi-bin, or bash scripts/install_deps.sh); configure "
+                        "with -DFDEM_USE_MPI=OFF to build without it")
+  endif()
+  find_program(FDEM_MPIEXEC NAMES mpirun mpiexec HINTS ${MPIEXEC_EXECUTABLE})
+  if(NOT FDEM_MPIEXEC)
+    message(FATAL_ERROR "fdem: FDEM_USE_MPI=ON but mpirun was not found (Debian: openmpi-bin)")
+  endif()
+  set(FDEM_HAS_MPI ON)
+  add_library(fdem_mpi INTERFACE)
+  add_library(fdem::mpi ALIAS fdem_mpi)
+  target_link_libraries(fdem_mpi INTERFACE fdem MPI::MPI_CXX)
+  target_compile_definitions(fdem_mpi INTERFACE FDEM_HAS_MPI=1)
+  message(STATUS "fdem: MPI ${MPI_CXX_VERSION} found - sweeps run over ranks (${FDEM_MPIEXEC})")
 endif()
 
 # ---- install and export -------------------------------------------------------------------------

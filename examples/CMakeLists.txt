@@ -4,6 +4,9 @@
 function(fdem_add_example name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE fdem::fdem)
+  if(FDEM_HAS_MPI) # the sweep examples share their points over ranks under mpirun
+    target_link_libraries(${name} PRIVATE fdem::mpi)
+  endif()
   fdem_target_warnings(${name})
   fdem_target_native(${name})
 endfunction()

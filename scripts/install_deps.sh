@@ -6,7 +6,8 @@
 # Runs apt-get update only when something is missing. Works as root, or through sudo if present.
 set -euo pipefail
 
-packages=(g++ cmake ninja-build pkg-config libeigen3-dev catch2 libbenchmark-dev gnuplot-nox)
+packages=(g++ cmake ninja-build pkg-config libeigen3-dev catch2 libbenchmark-dev gnuplot-nox
+  libopenmpi-dev openmpi-bin)
 for arg in "$@"; do
   case "$arg" in
     --tsan) packages+=(clang libomp-dev) ;;

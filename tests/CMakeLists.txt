@@ -44,6 +44,19 @@ fdem_add_test(test_strength test_strength.cpp)
 fdem_add_test(test_plane_strain_vs_3d test_plane_strain_vs_3d.cpp)
 fdem_add_test(test_determinism test_determinism.cpp)
 fdem_add_test(test_slope test_slope.cpp)
+fdem_add_test(test_sweep_shard test_sweep_shard.cpp)
+if(FDEM_HAS_MPI)
+  # The MPI tests run sweep_probe serially and under mpirun (as root in CI, oversubscribed on a
+  # small machine, unbound so that a rank's threads may use every core).
+  add_executable(sweep_probe mpi/sweep_probe.cpp)
+  target_link_libraries(sweep_probe PRIVATE fdem::mpi)
+  fdem_target_warnings(sweep_probe)
+  fdem_add_test(test_sweep_mpi test_sweep_mpi.cpp)
+  target_compile_definitions(test_sweep_mpi PRIVATE
+    FDEM_TEST_MPIEXEC="${FDEM_MPIEXEC}"
+    FDEM_TEST_PROBE="$<TARGET_FILE:sweep_probe>")
+  add_dependencies(test_sweep_mpi sweep_probe)
+endif()
 # ---- end of test executables -------------------------------------------------------------------
 
 # ---- downstream consumers ----------------------------------------------------------------------

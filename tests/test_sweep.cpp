@@ -3,6 +3,7 @@
 // the order points finish in (a cheap synthetic problem, plus two tiny real slopes).
 #include "fdem/excavation/staged.hpp"
 #include "fdem/sweep/sweep.hpp"
+#include "sweep_test_support.hpp"
 
 #include <catch2/catch.hpp>
 
@@ -18,37 +19,9 @@
 using namespace fdem;
 using namespace fdem::sweep;
 using Catch::Matchers::Contains;
+using namespace sweep_test;
 
 namespace {
-
-namespace fs = std::filesystem;
-
-/// A fresh directory per test case, removed at the end.
-struct temp_dir {
-  fs::path path;
-  explicit temp_dir(const std::string& name)
-      : path(fs::temp_directory_path() /
-             ("fdem_test_sweep_" + name + "_" + std::to_string(::getpid()))) {
-    fs::remove_all(path);
-    fs::create_directories(path);
-  }
-  ~temp_dir() { fs::remove_all(path); }
-  std::string file(const std::string& name) const { return (path / name).string(); }
-};
-
-std::string read(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream os;
-  os << in.rdbuf();
-  return os.str();
-}
-
-std::size_t lines(const std::string& text) {
-  std::size_t n = 0;
-  for (char c : text)
-    n += c == '\n';
-  return n;
-}
 
 sweep_spec cheap_spec(const std::string& csv) {
   sweep_spec s;
@@ -315,20 +288,7 @@ TEST_CASE("invalid sweeps are refused") {
 
 TEST_CASE("tiny real slopes: the same rows across points, inside on 1 thread and on 2") {
   temp_dir dir("slope");
-  auto ds = [](const point& p, const point_context&) {
-    slope_scene s;
-    s.geometry = slope_geometry{deg(45), 14.0, 10.0, 2.0, 50.0};
-    s.theta = deg(65);
-    s.materials[0].cohesion = p.get("cohesion_mpa") * 1e6;
-    s.materials[1] = s.materials[0];
-    auto sm = make_slope_model<plane_strain>(s);
-    dynamic_relaxation<mohr_coulomb_law, local_damping> st;
-    critical_depth_options o;
-    o.step = 2;
-    o.resolution = 1;
-    const auto r = find_critical_depth(sm, st, o);
-    return std::vector<double>{r.found ? r.depth : NAN, r.failed_depth, double(r.steps)};
-  };
+  auto ds = [](const point& p, const point_context&) { return tiny_slope_depth(p); };
   auto spec = [&](const std::string& file, std::vector<double> c) {
     sweep_spec s;
     s.name = "tiny";

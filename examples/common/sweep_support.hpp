@@ -8,7 +8,11 @@
 #include "slope_support.hpp"
 
 #include "fdem/excavation/staged.hpp"
+#include "fdem/sweep/shard.hpp"
 #include "fdem/sweep/sweep.hpp"
+#ifdef FDEM_HAS_MPI
+#include "fdem/sweep/mpi_runner.hpp"
+#endif
 #include "fdem/version.hpp"
 
 #include <algorithm>
@@ -23,13 +27,18 @@
 namespace example {
 
 /// The example options plus the sweep's: `--parallel auto|across|inside`, `--fresh`,
-/// `--resolution R` and `--step S` (depth search [m]), `--spacing S` (block size [m]). The DEM
-/// settings are those of every slope example (clipped cells, density scaling, the march).
+/// `--resolution R` and `--step S` (depth search [m]), `--spacing S` (block size [m]),
+/// `--shard K/N` (run shard K of N into its own CSV) and `--merge-shards N`. The DEM settings are
+/// those of every slope example (clipped cells, density scaling, the march).
 struct sweep_cli {
   options base;
   fdem::sweep::parallelism mode = fdem::sweep::parallelism::automatic;
   bool fresh = false;
   dem_settings dem{};
+  bool sharded = false;
+  fdem::sweep::shard_id shard{};
+  std::size_t merge_shards = 0; ///< > 0: merge that many shard files, then plot
+  std::string extra_signature;  ///< an example's own settings that change rows
 
   /// The settings that change a row: a CSV written under other ones is not resumed.
   std::string signature() const {
@@ -37,7 +46,8 @@ struct sweep_cli {
     os << "fdem " << fdem::version() << "; step " << dem.step << " m; resolution " << dem.resolution
        << " m; spacing " << dem.spacing << " m; clip " << dem.clip << "; density scaling "
        << dem.density_scaling << "; "
-       << (dem.march ? "march back " + std::to_string(dem.march_back) : std::string("bisect"));
+       << (dem.march ? "march back " + std::to_string(dem.march_back) : std::string("bisect"))
+       << extra_signature;
     return os.str();
   }
 };
@@ -62,17 +72,36 @@ inline sweep_cli parse_sweep_cli(int argc, char** argv, const std::string& name)
       c.dem.step = number(a, value()), step_set = true;
     else if (a == "--spacing")
       c.dem.spacing = number(a, value());
-    else if (a == "--help" || a == "-h") {
+    else if (a == "--shard")
+      c.shard = fdem::sweep::parse_shard(value()), c.sharded = true;
+    else if (a == "--merge-shards") {
+      const double m = number(a, value());
+      if (!(m >= 1 && m <= 1e6 && m == std::floor(m)))
+        throw std::invalid_argument(name + ": --merge-shards " + argv[i] +
+                                    " must be a whole number of shards in [1, 1e6]");
+      c.merge_shards = static_cast<std::size_t>(m);
+    } else if (a == "--help" || a == "-h") {
       std::cout << "usage: " << name
                 << " [--out DIR] [--quick] [--threads N] [--parallel auto|across|inside]"
-                   " [--fresh] [--step M] [--resolution M] [--spacing M]\n"
+                   " [--fresh] [--step M] [--resolution M] [--spacing M] [--shard K/N]"
+                   " [--merge-shards N]\n"
                    "  reruns resume from DIR/"
-                << name << "_points.csv; --fresh starts over\n";
+                << name
+                << "_points.csv; --fresh starts over\n"
+                   "  --shard K/N runs shard K of N into DIR/"
+                << name
+                << "_points.shard-K-of-N.csv (a job array); --merge-shards N checks and merges\n"
+                   "  the N shard files into DIR/"
+                << name
+                << "_points.csv, then plots\n"
+                   "  under mpirun -np R the points are shared over the R ranks (rank 0 writes)\n";
       std::exit(0);
     } else
       rest.push_back(argv[i]);
   }
   c.base = parse(static_cast<int>(rest.size()), rest.data(), name);
+  if (c.sharded && c.merge_shards > 0)
+    throw std::invalid_argument(name + ": --shard and --merge-shards exclude each other");
   if (c.base.quick) {
     if (!step_set) c.dem.step = 8.0;
     if (!resolution_set) c.dem.resolution = 2.0;
@@ -110,7 +139,9 @@ inline fdem::slope_scene sweep_scene(const fdem::slope_geometry& g, double theta
 
 /// Runs (or resumes) the sweep `<out>/<name>_points.csv`, longest points first by `cost`; exits
 /// with status 1 when points are still missing (a point threw, or the run was stopped), so that
-/// nothing plots half a figure.
+/// nothing plots half a figure. Under mpirun (an MPI build) the points are shared over the
+/// ranks and only rank 0 goes on to write the figure: the other ranks end here. `--shard K/N`
+/// runs that shard and ends; `--merge-shards N` merges the shards and goes on.
 inline fdem::sweep::sweep_result
 run_points(const sweep_cli& c, const std::string& name, std::vector<fdem::sweep::point> points,
            std::vector<std::string> result_columns, const fdem::sweep::problem& f,
@@ -122,20 +153,42 @@ run_points(const sweep_cli& c, const std::string& name, std::vector<fdem::sweep:
   o.threads = c.base.threads;
   o.fresh = c.fresh;
   o.signature = c.signature();
-  o.cost = std::move(cost);
-  auto r = fdem::sweep::run_sweep(spec, f, o);
+  o.cost = cost;
+  if (c.merge_shards > 0) {
+    fdem::sweep::merge_shards(spec, c.merge_shards, cost, o.signature);
+    std::cout << name << ": merged " << c.merge_shards << " shard(s) into " << spec.csv_path
+              << "\n";
+  }
+  const auto run_spec = c.sharded ? fdem::sweep::shard_spec(spec, c.shard, cost) : spec;
+#ifdef FDEM_HAS_MPI
+  static fdem::sweep::mpi_session mpi; // MPI only under a launcher; finalised at exit
+  auto r = fdem::sweep::run_sweep_mpi(run_spec, f, o);
+  const bool writer = mpi.rank() == 0;
+#else
+  auto r = fdem::sweep::run_sweep(run_spec, f, o);
+  const bool writer = true;
+#endif
   if (!r.complete) {
-    for (const auto& e : r.errors)
-      std::cerr << name << ": " << e << "\n";
-    std::cerr << name << ": " << r.remaining << " point(s) without a result; rerun to resume\n";
+    if (writer) {
+      for (const auto& e : r.errors)
+        std::cerr << name << ": " << e << "\n";
+      std::cerr << name << ": " << r.remaining << " point(s) without a result; rerun to resume\n";
+    }
     std::exit(1);
   }
-  std::cout << name << ": " << spec.points.size() << " points (" << r.resumed << " resumed, "
+  if (!writer) std::exit(0);
+  std::cout << name << ": " << run_spec.points.size() << " points (" << r.resumed << " resumed, "
             << r.computed << " computed "
             << (r.mode == fdem::sweep::parallelism::across_points ? "across points"
                                                                   : "inside each point")
             << " on " << r.threads << " thread(s)) in "
             << fdem::sweep::format_seconds(r.wall_seconds) << "\n";
+  if (c.sharded) {
+    std::cout << name << ": shard " << c.shard.index << "/" << c.shard.count << " complete in "
+              << run_spec.csv_path << "; when every shard is, run with --merge-shards "
+              << c.shard.count << "\n";
+    std::exit(0);
+  }
   return r;
 }
 

@@ -197,57 +197,63 @@ inline std::string parent_directory(const std::string& path) {
 
 } // namespace detail
 
-/// Runs every point of `spec` that its CSV does not hold yet, appending one row per finished
-/// point, and rewrites the CSV in point order once every point has a row.
-inline sweep_result run_sweep(const sweep_spec& spec, const problem& f,
-                              const sweep_options& opt = {}) {
+namespace detail {
+
+/// The point whose keys lead `cells` (same_key), or points.size() when none does.
+inline std::size_t find_point(const sweep_spec& spec, const std::vector<double>& cells) {
+  const std::size_t n = spec.points.size(), nkeys = spec.key_columns().size();
+  for (std::size_t k = 0; k < n; ++k) {
+    bool same = cells.size() >= nkeys;
+    for (std::size_t i = 0; i < nkeys && same; ++i)
+      same = same_key(cells[i], spec.points[k].params[i].value);
+    if (same) return k;
+  }
+  return n;
+}
+
+/// The options' checks shared by every runner.
+inline void validate_run(const sweep_spec& spec, const sweep_options& opt) {
   spec.validate();
-  fdem::detail::require(static_cast<bool>(f), "sweep problem", "empty", "must be callable");
   fdem::detail::require(opt.precision >= 6 && opt.precision <= 17, "sweep precision", opt.precision,
                         "must be in [6, 17]");
   fdem::detail::require(opt.threads >= 0, "sweep_options.threads", opt.threads,
                         "must be >= 0 (0 = parallel::max_threads())");
-  const auto t0 = std::chrono::steady_clock::now();
-  const auto now = [&] {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  };
+}
+
+/// Reads the CSV of `spec` back (setting aside a stale or foreign one, rewriting one with half or
+/// bad rows), fills `res` with the rows found, and returns the points still to run, the most
+/// costly first when `opt.cost` is set.
+inline std::vector<std::size_t> resume(const sweep_spec& spec, const sweep_options& opt,
+                                       sweep_result& res) {
   const std::size_t n = spec.points.size();
-  const std::size_t nkeys = spec.key_columns().size();
-  sweep_result res;
   res.columns = spec.columns();
   res.rows.assign(n, {});
   res.cells.assign(n, {});
   const std::string header = format_header(res.columns);
   const std::string& path = spec.csv_path;
-  io::make_directories(detail::parent_directory(path));
+  io::make_directories(parent_directory(path));
 
   // Resume: decide whether the file belongs to this sweep, then match its rows to points.
   const std::string sig_path = path + ".signature";
   bool exists = false;
-  detail::read_text(path, exists);
+  read_text(path, exists);
   if (exists && opt.fresh) {
-    detail::set_aside(path, res.notes, "--fresh");
+    set_aside(path, res.notes, "--fresh");
   } else if (exists && !opt.signature.empty()) {
     bool sig_exists = false;
-    const std::string old = detail::read_text(sig_path, sig_exists);
+    const std::string old = read_text(sig_path, sig_exists);
     if (!sig_exists || old != opt.signature + "\n")
-      detail::set_aside(path, res.notes, "the file was written with other settings");
+      set_aside(path, res.notes, "the file was written with other settings");
   }
   if (!opt.signature.empty()) io::write_file_atomic(sig_path, opt.signature + "\n");
   auto st = read_result_file(path, res.columns);
   if (st.exists && !st.header_matches) {
-    detail::set_aside(path, res.notes, ("its header is '" + st.header + "'").c_str());
+    set_aside(path, res.notes, ("its header is '" + st.header + "'").c_str());
     st = result_file_state{};
   }
   std::size_t foreign = 0, duplicates = 0;
   for (std::size_t r = 0; r < st.rows.size(); ++r) {
-    std::size_t match = n;
-    for (std::size_t k = 0; k < n && match == n; ++k) {
-      bool same = true;
-      for (std::size_t i = 0; i < nkeys && same; ++i)
-        same = same_key(st.cells[r][i], spec.points[k].params[i].value);
-      if (same) match = k;
-    }
+    const std::size_t match = find_point(spec, st.cells[r]);
     if (match == n) {
       ++foreign;
     } else if (res.done(match)) {
@@ -287,98 +293,176 @@ inline sweep_result run_sweep(const sweep_spec& spec, const problem& f,
       // A NaN would break the sort's strict weak ordering (undefined behaviour).
       fdem::detail::require(
           std::isfinite(c[k]),
-          ("sweep_options.cost of point " + detail::describe_point(spec.points[k])).c_str(), c[k],
+          ("sweep_options.cost of point " + describe_point(spec.points[k])).c_str(), c[k],
           "must be finite");
     }
     std::stable_sort(pending.begin(), pending.end(),
                      [&](std::size_t a, std::size_t b) { return c[a] > c[b]; });
   }
-  const std::size_t to_run =
-      opt.limit > 0 && opt.limit < pending.size() ? opt.limit : pending.size();
-  res.threads = opt.threads > 0 ? opt.threads : parallel::max_threads();
-  res.mode = choose_parallelism(opt.mode, to_run, res.threads);
+  return pending;
+}
 
-  progress pr;
-  pr.name = spec.name.empty() ? path : spec.name;
-  pr.total = n;
-  pr.done = res.resumed;
-  pr.resumed = res.resumed;
-  pr.to_run = to_run;
-  auto say = [&](const std::string& line, bool transient) {
+/// The result row of point `p` as the file's text: its keys, then `out` (checked against the
+/// result column count).
+inline std::string make_row(const sweep_spec& spec, const point& p, const std::vector<double>& out,
+                            int precision) {
+  fdem::detail::require(out.size() == spec.result_columns.size(), "sweep problem result size",
+                        out.size(), "must equal the number of result columns");
+  std::vector<double> all;
+  for (const auto& q : p.params)
+    all.push_back(q.value);
+  all.insert(all.end(), out.begin(), out.end());
+  return format_row(all, precision);
+}
+
+/// Runs the problem on point k: its row, or the error it threw (row empty).
+inline std::string compute_row(const sweep_spec& spec, const problem& f, std::size_t k, int threads,
+                               int precision, std::string& error) {
+  try {
+    return make_row(spec, spec.points[k], f(spec.points[k], point_context{k, threads}), precision);
+  } catch (const std::exception& e) {
+    error = e.what();
+  } catch (...) {
+    error = "unknown exception";
+  }
+  return {};
+}
+
+/// Progress lines of one run: one line per event, or one `\r`-updated line.
+struct sweep_log {
+  const sweep_options& opt;
+  void say(const std::string& line, bool transient) const {
     if (!opt.log) return;
     if (opt.carriage_return && transient)
       *opt.log << "\r" << line << "   " << std::flush;
     else
       *opt.log << (opt.carriage_return ? "\r" : "") << line << "\n" << std::flush;
+  }
+};
+
+/// The bookkeeping of finished points (one caller at a time): appends the row, updates the
+/// result and the progress, logs, and asks keep_going; returns false once the run should stop.
+struct sweep_recorder {
+  const sweep_spec& spec;
+  const sweep_options& opt;
+  sweep_result& res;
+  progress pr;
+  std::string header;
+  sweep_log log;
+
+  sweep_recorder(const sweep_spec& s, const sweep_options& o, sweep_result& r, std::size_t to_run,
+                 const std::string& where)
+      : spec(s), opt(o), res(r), header(format_header(r.columns)), log{o} {
+    pr.name = spec.name.empty() ? spec.csv_path : spec.name;
+    pr.total = spec.points.size();
+    pr.done = res.resumed;
+    pr.resumed = res.resumed;
+    pr.to_run = to_run;
+    for (const auto& note : res.notes)
+      log.say("[" + pr.name + "] note: " + note, false);
+    log.say("[" + pr.name + "] " + std::to_string(pr.total) +
+                " points: " + std::to_string(res.resumed) + " already in " + spec.csv_path + ", " +
+                std::to_string(to_run) + " to run " + where,
+            false);
+  }
+
+  bool record(std::size_t k, const std::string& row, std::string error, double elapsed,
+              double point_seconds) {
+    const point& p = spec.points[k];
+    if (error.empty()) {
+      try {
+        io::append_line(spec.csv_path, row, header);
+        res.rows[k] = row;
+        parse_row(row, res.cells[k]); // the file's text is the result: resumed and fresh agree
+        ++res.computed;
+      } catch (const std::exception& e) {
+        error = e.what();
+      }
+    }
+    if (!error.empty()) {
+      ++res.failed;
+      res.errors.push_back(describe_point(p) + ": " + error);
+    }
+    pr.done = res.resumed + res.computed;
+    pr.computed = res.computed;
+    pr.failed = res.failed;
+    pr.elapsed = elapsed;
+    pr.last = describe_point(p);
+    pr.last_seconds = point_seconds;
+    pr.last_failed = !error.empty();
+    log.say(format_progress(pr), true);
+    if (!error.empty()) log.say("[" + pr.name + "] error: " + res.errors.back(), false);
+    if (!opt.keep_going) return true;
+    try {
+      return opt.keep_going(pr);
+    } catch (...) {
+      return false;
+    }
+  }
+
+  /// Counts what is missing and, when nothing is, rewrites the file in point order.
+  void finish(double wall_seconds, std::size_t to_run) {
+    res.remaining = 0;
+    for (std::size_t k = 0; k < res.rows.size(); ++k)
+      if (!res.done(k)) ++res.remaining;
+    res.complete = res.remaining == 0;
+    if (res.complete) {
+      std::string text = header + "\n";
+      for (const auto& r : res.rows)
+        text += r + "\n";
+      io::write_file_atomic(spec.csv_path, text);
+    }
+    res.wall_seconds = wall_seconds;
+    if (opt.carriage_return && opt.log && to_run > 0) *opt.log << "\n";
+    const std::size_t n = res.rows.size();
+    log.say("[" + pr.name + "] " +
+                (res.complete ? "complete: " + std::to_string(n) + " points, " + spec.csv_path +
+                                    " rewritten in point order"
+                              : "stopped: " + std::to_string(res.remaining) + " of " +
+                                    std::to_string(n) + " points still to run (rerun to resume)") +
+                ", " + std::to_string(res.computed) + " computed in " +
+                format_seconds(res.wall_seconds),
+            false);
+  }
+};
+
+} // namespace detail
+
+/// Runs every point of `spec` that its CSV does not hold yet, appending one row per finished
+/// point, and rewrites the CSV in point order once every point has a row.
+inline sweep_result run_sweep(const sweep_spec& spec, const problem& f,
+                              const sweep_options& opt = {}) {
+  detail::validate_run(spec, opt);
+  fdem::detail::require(static_cast<bool>(f), "sweep problem", "empty", "must be callable");
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto now = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   };
-  for (const auto& note : res.notes)
-    say("[" + pr.name + "] note: " + note, false);
-  say("[" + pr.name + "] " + std::to_string(n) + " points: " + std::to_string(res.resumed) +
-          " already in " + path + ", " + std::to_string(to_run) + " to run " +
-          (res.mode == parallelism::across_points ? "across points" : "inside each point") +
-          " on " + std::to_string(res.threads) + " thread(s)",
-      false);
+  sweep_result res;
+  const std::vector<std::size_t> pending = detail::resume(spec, opt, res);
+  const std::size_t to_run =
+      opt.limit > 0 && opt.limit < pending.size() ? opt.limit : pending.size();
+  res.threads = opt.threads > 0 ? opt.threads : parallel::max_threads();
+  res.mode = choose_parallelism(opt.mode, to_run, res.threads);
+  detail::sweep_recorder rec(
+      spec, opt, res, to_run,
+      (res.mode == parallelism::across_points ? "across points" : "inside each point") +
+          std::string(" on ") + std::to_string(res.threads) + " thread(s)");
 
   std::atomic<bool> stop{false};
   std::atomic<std::size_t> started{0};
   // One point: compute outside the lock, then append its row and report under the lock.
   auto run_one = [&](std::size_t k, int inner_threads) {
     if (stop.load() || started.fetch_add(1) >= to_run) return;
-    const point& p = spec.points[k];
     const double t_point = now();
-    std::string row, error;
-    std::vector<double> cells;
-    try {
-      const std::vector<double> out = f(p, point_context{k, inner_threads});
-      fdem::detail::require(out.size() == spec.result_columns.size(), "sweep problem result size",
-                            out.size(), "must equal the number of result columns");
-      std::vector<double> all;
-      for (const auto& q : p.params)
-        all.push_back(q.value);
-      all.insert(all.end(), out.begin(), out.end());
-      row = format_row(all, opt.precision);
-      parse_row(row, cells); // the file's text is the result: resumed and fresh rows agree
-    } catch (const std::exception& e) {
-      error = e.what();
-    } catch (...) {
-      error = "unknown exception";
-    }
+    std::string error;
+    const std::string row = detail::compute_row(spec, f, k, inner_threads, opt.precision, error);
 #ifdef _OPENMP
 #pragma omp critical(fdem_sweep_lock)
 #endif
     {
-      if (error.empty()) {
-        try {
-          io::append_line(path, row, header);
-          res.rows[k] = row;
-          res.cells[k] = cells;
-          ++res.computed;
-        } catch (const std::exception& e) {
-          error = e.what();
-        }
-      }
-      if (!error.empty()) {
-        ++res.failed;
-        res.errors.push_back(detail::describe_point(p) + ": " + error);
-      }
-      pr.done = res.resumed + res.computed;
-      pr.computed = res.computed;
-      pr.failed = res.failed;
-      pr.elapsed = now();
-      pr.last = detail::describe_point(p);
-      pr.last_seconds = pr.elapsed - t_point;
-      pr.last_failed = !error.empty();
-      say(format_progress(pr), true);
-      if (!error.empty()) say("[" + pr.name + "] error: " + res.errors.back(), false);
-      bool go = true;
-      if (opt.keep_going) {
-        try {
-          go = opt.keep_going(pr);
-        } catch (...) {
-          go = false;
-        }
-      }
-      if (!go) stop.store(true);
+      const double t = now();
+      if (!rec.record(k, row, error, t, t - t_point)) stop.store(true);
     }
   };
 
@@ -399,25 +483,7 @@ inline sweep_result run_sweep(const sweep_spec& spec, const problem& f,
       run_one(pending[static_cast<std::size_t>(q)], res.threads);
     parallel::set_threads(before);
   }
-
-  for (std::size_t k = 0; k < n; ++k)
-    if (!res.done(k)) ++res.remaining;
-  res.complete = res.remaining == 0;
-  if (res.complete) {
-    std::string text = header + "\n";
-    for (const auto& r : res.rows)
-      text += r + "\n";
-    io::write_file_atomic(path, text);
-  }
-  res.wall_seconds = now();
-  if (opt.carriage_return && opt.log && to_run > 0) *opt.log << "\n";
-  say("[" + pr.name + "] " +
-          (res.complete
-               ? "complete: " + std::to_string(n) + " points, " + path + " rewritten in point order"
-               : "stopped: " + std::to_string(res.remaining) + " of " + std::to_string(n) +
-                     " points still to run (rerun to resume)") +
-          ", " + std::to_string(res.computed) + " computed in " + format_seconds(res.wall_seconds),
-      false);
+  rec.finish(now(), to_run);
   return res;
 }
 
