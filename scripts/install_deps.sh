@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Installs what fdem needs to build and test on Debian 12, skipping packages already present.
 #   bash scripts/install_deps.sh          # g++ cmake ninja-build pkg-config libeigen3-dev catch2
-#                                         # libbenchmark-dev gnuplot-nox
+#                                         # libbenchmark-dev gnuplot-nox libopenmpi-dev openmpi-bin
 #   bash scripts/install_deps.sh --tsan   # also clang and libomp-dev (for the tsan preset)
 # Runs apt-get update only when something is missing. Works as root, or through sudo if present.
 set -euo pipefail
