@@ -45,6 +45,7 @@ fdem_add_test(test_plane_strain_vs_3d test_plane_strain_vs_3d.cpp)
 fdem_add_test(test_determinism test_determinism.cpp)
 fdem_add_test(test_slope test_slope.cpp)
 fdem_add_test(test_sweep_shard test_sweep_shard.cpp)
+fdem_add_test(test_stochastic test_stochastic.cpp)
 if(FDEM_HAS_MPI)
   # The MPI tests run sweep_probe serially and under mpirun (as root in CI, oversubscribed on a
   # small machine, unbound so that a rank's threads may use every core).
