@@ -52,7 +52,9 @@ struct sweep_cli {
   }
 };
 
-inline sweep_cli parse_sweep_cli(int argc, char** argv, const std::string& name) {
+/// The sweep options plus an example's own `extra` ones (listed by --help).
+inline sweep_cli parse_sweep_cli(int argc, char** argv, const std::string& name,
+                                 const std::vector<extra_option>& extra = {}) {
   sweep_cli c;
   std::vector<char*> rest{argv[0]};
   bool step_set = false, resolution_set = false;
@@ -62,7 +64,11 @@ inline sweep_cli parse_sweep_cli(int argc, char** argv, const std::string& name)
       if (i + 1 >= argc) throw std::invalid_argument(name + ": " + a + " needs a value");
       return argv[++i];
     };
-    if (a == "--parallel")
+    const auto own = std::find_if(extra.begin(), extra.end(),
+                                  [&](const extra_option& e) { return e.name == a; });
+    if (own != extra.end())
+      *own->value = value();
+    else if (a == "--parallel")
       c.mode = fdem::sweep::parse_parallelism(value());
     else if (a == "--fresh")
       c.fresh = true;
@@ -95,6 +101,8 @@ inline sweep_cli parse_sweep_cli(int argc, char** argv, const std::string& name)
                 << name
                 << "_points.csv, then plots\n"
                    "  under mpirun -np R the points are shared over the R ranks (rank 0 writes)\n";
+      for (const auto& e : extra)
+        std::cout << "  " << e.name << " X: " << e.help << "\n";
       std::exit(0);
     } else
       rest.push_back(argv[i]);
