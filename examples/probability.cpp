@@ -42,8 +42,9 @@ struct study {
     d("c", u.cohesion);
     d("phi", u.friction_angle);
     d("t", u.tensile_strength);
-    os << "; rho " << u.correlation << "; offsets " << u.random_offsets[0] << u.random_offsets[1]
-       << u.random_offsets[2];
+    os << "; rho " << u.correlation << "; offsets ";
+    for (std::size_t k = 0; k < 3; ++k)
+      os << (k < u.random_offsets.size() && u.random_offsets[k]);
     return os.str();
   }
 };
@@ -126,10 +127,8 @@ int main(int argc, char** argv) try {
   st.u.tensile_strength =
       stochastic::distribution::normal(tm, ts, std::max(0.0, tm - 3 * ts), tm + 3 * ts);
   st.u.correlation = example::number("--rho", rho);
-  for (std::size_t k = 0; k < 3; ++k) {
-    st.u.sampled_sets[k] = static_cast<int>(k) < st.sets;
-    st.u.random_offsets[k] = offsets == "on" && static_cast<int>(k) < st.sets;
-  }
+  st.u.sampled_sets.assign(static_cast<std::size_t>(st.sets), true);
+  st.u.random_offsets.assign(static_cast<std::size_t>(st.sets), offsets == "on");
   st.u.validate();
   if (!(deg(st.theta_deg) > st.u.friction_angle.hi && st.theta_deg < 90))
     throw std::invalid_argument("--theta " + example::fixed(st.theta_deg) +
@@ -152,9 +151,9 @@ int main(int argc, char** argv) try {
         return std::vector<double>{real.cohesion / 1e6,
                                    real.friction_angle / deg(1),
                                    real.tensile_strength / 1e6,
-                                   real.offset_shift[0],
-                                   real.offset_shift[1],
-                                   real.offset_shift[2],
+                                   real.shift(0),
+                                   real.shift(1),
+                                   real.shift(2),
                                    eq9_depth(st, real),
                                    g.height(),
                                    dem[0],
@@ -216,12 +215,20 @@ int main(int argc, char** argv) try {
             << " m\n";
   if (dem_none > 0)
     std::cout << dem_none << " realisation(s) did not fail in the DEM up to their slope's crest\n";
-  example::text_table t{{"quantile of Ds", "fdem DEM [m]", "LEM Eq. 9 [m]", "DEM vs LEM"}, {}};
+  // Ds is the deepest stable depth; the DEM's true critical depth lies in (Ds, failed], so the
+  // bracket's midpoint is its unbiased estimate at the search's resolution.
+  std::vector<double> mid_dem;
+  for (std::size_t k = 0; k < st.realisations; ++k)
+    mid_dem.push_back(0.5 * (ds_dem[k] + r.value(k, "failed_dem_m")));
+  example::text_table t{{"quantile", "fdem DEM Ds [m]", "DEM bracket midpoint [m]", "LEM Eq. 9 [m]",
+                         "Ds vs LEM", "midpoint vs LEM"},
+                        {}};
   for (double q : {0.05, 0.25, 0.5, 0.75, 0.95}) {
     const double a = stochastic::depth_quantile(ds_dem, q),
+                 m = stochastic::depth_quantile(mid_dem, q),
                  b = stochastic::depth_quantile(ds_lem, q);
-    t.add({example::fixed(100 * q, 0) + " %", example::fixed(a), example::fixed(b),
-           example::percent(a, b)});
+    t.add({example::fixed(100 * q, 0) + " %", example::fixed(a), example::fixed(m),
+           example::fixed(b), example::percent(a, b), example::percent(m, b)});
   }
   t.print();
   std::cout << "\n";

@@ -179,11 +179,11 @@ TEST_CASE("a realisation depends only on the seed and its index") {
   }
   // Switching the offsets off leaves the strengths as they were; another seed changes them.
   auto fixed_planes = u;
-  fixed_planes.random_offsets = {false, false, false};
+  fixed_planes.random_offsets = {};
   auto other_seed = u;
   other_seed.seed = 2;
   CHECK(sample(fixed_planes, 42).cohesion == forward[42].cohesion);
-  CHECK(sample(fixed_planes, 42).offset_shift[0] == 0.0);
+  CHECK(sample(fixed_planes, 42).shift(0) == 0.0);
   CHECK(sample(other_seed, 42).cohesion != forward[42].cohesion);
   // SplitMix64 against its published first output for state 0 (Vigna, splitmix64.c).
   CHECK(splitmix64(0) == 0xe220a8397b1dcdafULL);
@@ -193,8 +193,8 @@ TEST_CASE(
     "apply puts the realisation on the scene: strengths of the sampled sets, shifted planes") {
   slope_scene s;
   uncertainty u;
-  u.sampled_sets = {true, false, false};
-  u.random_offsets = {true, false, false};
+  u.sampled_sets = {true};
+  u.random_offsets = {true};
   realisation r;
   r.cohesion = 0.1e6, r.friction_angle = deg(33), r.tensile_strength = 0.5e6;
   r.offset_shift = {0.25, 0.5, 0.5};
@@ -205,6 +205,15 @@ TEST_CASE(
   CHECK(out.materials[1].cohesion == s.materials[1].cohesion);
   CHECK(out.joint_sets()[0].offset == Approx(s.joint_sets()[0].offset + 0.25 * s.spacing[0]));
   CHECK(out.joint_sets()[1].offset == Approx(s.joint_sets()[1].offset));
+  // A general scene: the same sets by position, planes shifted from where they resolve to.
+  const scene g = to_scene(s);
+  const scene moved = apply(g, u, r);
+  CHECK(moved.sets[0].material.cohesion == 0.1e6);
+  CHECK(moved.sets[1].material.cohesion == g.sets[1].material.cohesion);
+  CHECK(scene_joint_sets(moved)[0].offset ==
+        Approx(scene_joint_sets(g)[0].offset + 0.25 * g.sets[0].spacing));
+  u.random_offsets = {true, true, true, true};
+  CHECK_THROWS_WITH(apply(g, u, r), Contains("uncertainty.random_offsets size"));
 }
 
 TEST_CASE("Wilson's interval: published values and its limits") {

@@ -7,6 +7,8 @@
 #pragma once
 
 #include "fdem/detail/require.hpp"
+#include "fdem/scene/resolve.hpp"
+#include "fdem/scene/scene.hpp"
 #include "fdem/scene/slope.hpp"
 #include "fdem/stochastic/distribution.hpp"
 #include "fdem/stochastic/random.hpp"
@@ -15,6 +17,7 @@
 #include <cmath>
 #include <cstdint>
 #include <string>
+#include <vector>
 
 namespace fdem::stochastic {
 
@@ -24,10 +27,10 @@ struct uncertainty {
   distribution friction_angle = distribution::fixed(deg(30)); ///< [rad]
   double correlation = 0.0; ///< rho between the normal scores of cohesion and friction
   distribution tensile_strength = distribution::fixed(0.6e6); ///< [Pa]
-  /// Which joint sets get the sampled strength (the others keep their material).
-  std::array<bool, 3> sampled_sets{true, false, false};
-  /// Which joint sets' planes move by a uniform fraction of their spacing.
-  std::array<bool, 3> random_offsets{false, false, false};
+  /// Which joint sets (by position) get the sampled strength; the others keep their material.
+  std::vector<bool> sampled_sets{true};
+  /// Which joint sets' (by position) planes move by a uniform fraction of their spacing.
+  std::vector<bool> random_offsets{};
   std::uint64_t seed = 1;
 
   void validate() const {
@@ -54,12 +57,14 @@ struct realisation {
   double friction_angle = 0.0;   ///< [rad]
   double tensile_strength = 0.0; ///< [Pa]
   /// Shift of each set's planes normal to themselves, as a fraction of its spacing, in [0, 1)
-  /// (0 for sets whose offset is not random).
-  std::array<double, 3> offset_shift{0.0, 0.0, 0.0};
+  /// (0 for sets whose offset is not random); one entry per flag of random_offsets.
+  std::vector<double> offset_shift;
+  /// The shift of set k (0 beyond the flags).
+  double shift(std::size_t k) const { return k < offset_shift.size() ? offset_shift[k] : 0.0; }
 };
 
 /// Realisation `index` of `u`. Draws 0 and 1 are the scores of cohesion and friction, 2 the
-/// tensile strength's, 3-5 the offsets', whichever inputs vary: switching one input on or off
+/// tensile strength's, 3 + k set k's offset, whichever inputs vary: switching one input on or off
 /// leaves the others' values unchanged.
 inline realisation sample(const uncertainty& u, std::uint64_t index) {
   realisation r;
@@ -70,23 +75,56 @@ inline realisation sample(const uncertainty& u, std::uint64_t index) {
   r.cohesion = u.cohesion.from_score(z1);
   r.friction_angle = u.friction_angle.from_score(z2);
   r.tensile_strength = u.tensile_strength.quantile(uniform01(u.seed, index, 2));
-  for (std::size_t k = 0; k < 3; ++k)
-    r.offset_shift[k] = u.random_offsets[k] ? uniform01(u.seed, index, 3 + k) : 0.0;
+  for (std::size_t k = 0; k < u.random_offsets.size(); ++k)
+    r.offset_shift.push_back(u.random_offsets[k] ? uniform01(u.seed, index, 3 + k) : 0.0);
   return r;
 }
+
+namespace detail {
+
+inline void require_sets(const uncertainty& u, std::size_t sets) {
+  fdem::detail::require(u.sampled_sets.size() <= sets, "uncertainty.sampled_sets size",
+                        u.sampled_sets.size(), "must not exceed the scene's number of joint sets");
+  fdem::detail::require(u.random_offsets.size() <= sets, "uncertainty.random_offsets size",
+                        u.random_offsets.size(),
+                        "must not exceed the scene's number of joint sets");
+}
+
+inline bool flagged(const std::vector<bool>& flags, std::size_t k) {
+  return k < flags.size() && flags[k];
+}
+
+inline void put_strength(joint_material& m, const realisation& r) {
+  m.cohesion = r.cohesion;
+  m.friction_angle = r.friction_angle;
+  m.tensile_strength = r.tensile_strength;
+}
+
+} // namespace detail
 
 /// `s` with the realisation's strength on the sampled sets and its planes shifted from their
 /// positions in `s` (a NaN offset, a plane through the toe, shifts from there).
 inline slope_scene apply(const slope_scene& s, const uncertainty& u, const realisation& r) {
+  detail::require_sets(u, 3);
   slope_scene out = s;
   const auto sets = s.joint_sets();
   for (std::size_t k = 0; k < 3; ++k) {
-    if (u.sampled_sets[k]) {
-      out.materials[k].cohesion = r.cohesion;
-      out.materials[k].friction_angle = r.friction_angle;
-      out.materials[k].tensile_strength = r.tensile_strength;
-    }
-    if (u.random_offsets[k]) out.offsets[k] = sets[k].offset + r.offset_shift[k] * s.spacing[k];
+    if (detail::flagged(u.sampled_sets, k)) detail::put_strength(out.materials[k], r);
+    if (detail::flagged(u.random_offsets, k))
+      out.offsets[k] = sets[k].offset + r.shift(k) * s.spacing[k];
+  }
+  return out;
+}
+
+/// The same for a general scene: its sets by position in `s.sets`.
+inline scene apply(const scene& s, const uncertainty& u, const realisation& r) {
+  detail::require_sets(u, s.sets.size());
+  scene out = s;
+  const auto sets = scene_joint_sets(s);
+  for (std::size_t k = 0; k < s.sets.size(); ++k) {
+    if (detail::flagged(u.sampled_sets, k)) detail::put_strength(out.sets[k].material, r);
+    if (detail::flagged(u.random_offsets, k))
+      out.sets[k].offset = sets[k].offset + r.shift(k) * s.sets[k].spacing;
   }
   return out;
 }
