@@ -1,13 +1,16 @@
 #!/usr/bin/env bash
 # Installs what fdem needs to build and test on Debian 12, skipping packages already present.
 #   bash scripts/install_deps.sh          # g++ cmake ninja-build pkg-config libeigen3-dev catch2
-#                                         # libbenchmark-dev gnuplot-nox libopenmpi-dev openmpi-bin
+#                                         # libbenchmark-dev gnuplot-nox python3-vtk9
+#                                         # libopenmpi-dev openmpi-bin
 #   bash scripts/install_deps.sh --tsan   # also clang and libomp-dev (for the tsan preset)
 # Runs apt-get update only when something is missing. Works as root, or through sudo if present.
 set -euo pipefail
 
+# python3-vtk9: the VTK reader test (tests/vtk/check_vtk.py) reads fdem's VTK files with VTK.
+# Open MPI: the release and ci presets build the MPI sweeps and test them under mpirun.
 packages=(g++ cmake ninja-build pkg-config libeigen3-dev catch2 libbenchmark-dev gnuplot-nox
-  libopenmpi-dev openmpi-bin)
+  python3-vtk9 libopenmpi-dev openmpi-bin)
 for arg in "$@"; do
   case "$arg" in
     --tsan) packages+=(clang libomp-dev) ;;

@@ -56,63 +56,42 @@ struct sweep_cli {
 inline sweep_cli parse_sweep_cli(int argc, char** argv, const std::string& name,
                                  const std::vector<extra_option>& extra = {}) {
   sweep_cli c;
-  std::vector<char*> rest{argv[0]};
-  bool step_set = false, resolution_set = false;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) throw std::invalid_argument(name + ": " + a + " needs a value");
-      return argv[++i];
-    };
-    const auto own = std::find_if(extra.begin(), extra.end(),
-                                  [&](const extra_option& e) { return e.name == a; });
-    if (own != extra.end())
-      *own->value = value();
-    else if (a == "--parallel")
-      c.mode = fdem::sweep::parse_parallelism(value());
-    else if (a == "--fresh")
-      c.fresh = true;
-    else if (a == "--resolution")
-      c.dem.resolution = number(a, value()), resolution_set = true;
-    else if (a == "--step")
-      c.dem.step = number(a, value()), step_set = true;
-    else if (a == "--spacing")
-      c.dem.spacing = number(a, value());
-    else if (a == "--shard")
-      c.shard = fdem::sweep::parse_shard(value()), c.sharded = true;
-    else if (a == "--merge-shards") {
-      const double m = number(a, value());
-      if (!(m >= 1 && m <= 1e6 && m == std::floor(m)))
-        throw std::invalid_argument(name + ": --merge-shards " + argv[i] +
-                                    " must be a whole number of shards in [1, 1e6]");
-      c.merge_shards = static_cast<std::size_t>(m);
-    } else if (a == "--help" || a == "-h") {
-      std::cout << "usage: " << name
-                << " [--out DIR] [--quick] [--threads N] [--parallel auto|across|inside]"
-                   " [--fresh] [--step M] [--resolution M] [--spacing M] [--shard K/N]"
-                   " [--merge-shards N]\n"
-                   "  reruns resume from DIR/"
-                << name
-                << "_points.csv; --fresh starts over\n"
-                   "  --shard K/N runs shard K of N into DIR/"
-                << name
-                << "_points.shard-K-of-N.csv (a job array); --merge-shards N checks and merges\n"
-                   "  the N shard files into DIR/"
-                << name
-                << "_points.csv, then plots\n"
-                   "  under mpirun -np R the points are shared over the R ranks (rank 0 writes)\n";
-      for (const auto& e : extra)
-        std::cout << "  " << e.name << " X: " << e.help << "\n";
-      std::exit(0);
-    } else
-      rest.push_back(argv[i]);
+  CLI::App app(name, "reruns resume from DIR/" + name + "_points.csv; --fresh starts over");
+  std::string threads = "auto", mode = "auto";
+  add_common_options(app, c.base, threads, name);
+  app.add_option("--parallel", mode, "auto|across|inside: points in parallel or one by one")
+      ->check(one_of({"auto", "across", "inside"}));
+  app.add_flag("--fresh", c.fresh, "start over instead of resuming the CSV");
+  auto* resolution = app.add_option("--resolution", c.dem.resolution,
+                                    "m, final depth bracket (default 1; 2 with --quick)")
+                         ->check(positive("m"));
+  auto* step =
+      app.add_option("--step", c.dem.step, "m, coarse stage step (default 4; 8 with --quick)")
+          ->check(positive("m"));
+  app.add_option("--spacing", c.dem.spacing, "m, joint spacing of every set (default 2)")
+      ->check(positive("m"));
+  std::string shard;
+  app.add_option("--shard", shard,
+                 "K/N: run shard K of N into DIR/" + name +
+                     "_points.shard-K-of-N.csv (job arrays; then --merge-shards N)");
+  app.add_option("--merge-shards", c.merge_shards,
+                 "N: check and merge the N shard files into DIR/" + name + "_points.csv, then plot")
+      ->check(CLI::Range(std::size_t{1}, std::size_t{1000000}));
+  for (const auto& e : extra)
+    app.add_option(e.name, *e.value, e.help)->check(e.allowed);
+  app.footer("Under mpirun -np R (an MPI build) the points are shared over the R ranks; rank 0 "
+             "writes the CSV, byte for byte a serial run's.");
+  parse_app(app, argc, argv, c.base, threads, name);
+  if (!shard.empty()) {
+    c.shard = fdem::sweep::parse_shard(shard);
+    c.sharded = true;
   }
-  c.base = parse(static_cast<int>(rest.size()), rest.data(), name);
   if (c.sharded && c.merge_shards > 0)
     throw std::invalid_argument(name + ": --shard and --merge-shards exclude each other");
+  c.mode = fdem::sweep::parse_parallelism(mode);
   if (c.base.quick) {
-    if (!step_set) c.dem.step = 8.0;
-    if (!resolution_set) c.dem.resolution = 2.0;
+    if (!step->count()) c.dem.step = 8.0;
+    if (!resolution->count()) c.dem.resolution = 2.0;
   }
   return c;
 }
