@@ -76,22 +76,29 @@ int main(int argc, char** argv) try {
       t_sd = "0.1", offsets = "on";
   const auto cli = example::parse_sweep_cli(
       argc, argv, "probability",
-      {{"--realisations", "number of realisations (default 200; 12 with --quick)", &n_text},
-       {"--sets", "1 (set 1 jointed, the others intact) or 3 (all jointed); default 1", &sets_text},
-       {"--theta", "deg, dip of set 1 (default 65)", &theta_text},
+      {{"--realisations", "number of realisations (default 200; 12 with --quick)", &n_text,
+        example::number_in(1, 1e6)},
+       {"--sets", "1 (set 1 jointed, the others intact) or 3 (all jointed); default 1", &sets_text,
+        example::one_of({"1", "3"})},
+       {"--theta", "deg, dip of set 1 (default 65)", &theta_text,
+        example::number_in(0, 90, true, true, "deg")},
        {"--seed", "seed of the study (default 1): realisation i is the same for any rank count",
-        &seed_text},
+        &seed_text, example::number_in(0, 9e15)},
        {"--cohesion-mean", "MPa, mean joint cohesion (lognormal, truncated to [0.5, 2] x mean)",
-        &c_mean},
-       {"--cohesion-cov", "coefficient of variation of the cohesion (default 0.25)", &c_cov},
-       {"--phi-mean", "deg, mean joint friction angle (normal, truncated to +-3 sd)", &phi_mean},
-       {"--phi-sd", "deg, its standard deviation (default 3)", &phi_sd},
-       {"--rho", "correlation of the cohesion and friction scores (default -0.5)", &rho},
+        &c_mean, example::positive("MPa")},
+       {"--cohesion-cov", "coefficient of variation of the cohesion (default 0.25)", &c_cov,
+        example::positive()},
+       {"--phi-mean", "deg, mean joint friction angle (normal, truncated to +-3 sd)", &phi_mean,
+        example::number_in(0, 90, false, true, "deg")},
+       {"--phi-sd", "deg, its standard deviation (default 3)", &phi_sd, example::positive("deg")},
+       {"--rho", "correlation of the cohesion and friction scores (default -0.5)", &rho,
+        example::number_in(-1, 1, true, true)},
        {"--tensile-mean", "MPa, mean joint tensile strength (normal, truncated to +-3 sd, >= 0)",
-        &t_mean},
-       {"--tensile-sd", "MPa, its standard deviation (default 0.1)", &t_sd},
+        &t_mean, example::non_negative("MPa")},
+       {"--tensile-sd", "MPa, its standard deviation (default 0.1)", &t_sd,
+        example::positive("MPa")},
        {"--offsets", "on|off: the jointed sets' planes uniform over one spacing (default on)",
-        &offsets}});
+        &offsets, example::one_of({"on", "off"})}});
   study st;
   st.realisations = cli.base.quick ? 12 : 200;
   if (!n_text.empty()) {
