@@ -190,6 +190,11 @@ int main(int argc, char** argv) try {
   }
   frag.write(dir + "/probability_fragility.csv");
 
+  double plot_to = 0; // past the deepest critical depth
+  for (std::size_t k = 0; k < st.realisations; ++k)
+    for (double d : {ds_dem[k], ds_lem[k]})
+      if (std::isfinite(d)) plot_to = std::max(plot_to, 10 * std::ceil(d / 10 + 0.5));
+  if (plot_to == 0) plot_to = deepest;
   const std::string label = st.sets == 1 ? "set 1 jointed" : "sets 1-3 jointed";
   std::ostringstream gp;
   gp << "set terminal pngcairo size 1400,600 font ',11'\n"
@@ -198,7 +203,7 @@ int main(int argc, char** argv) try {
         "vertical cut: theta "
      << st.theta_deg << " deg, " << label << ", " << st.realisations << " realisations'\n"
      << "set xlabel 'excavation depth D (m)'\nset ylabel 'P(failure | D) = P(Ds < D)'\n"
-     << "set key left top\nset grid\nset yrange [0:1]\n"
+     << "set key right bottom\nset grid\nset yrange [0:1]\nset xrange [0:" << plot_to << "]\n"
      << "plot '" << dir << "/probability_fragility.csv' skip 1 using 1:3:4 with filledcurves "
      << "fc rgb '#a0c0ff' fs transparent solid 0.5 title 'DEM 95 % Wilson band', "
      << "'' skip 1 using 1:2 with lines lw 2 lc rgb 'blue' title 'fdem DEM', "
@@ -206,10 +211,11 @@ int main(int argc, char** argv) try {
      << "title 'LEM 95 % band', '' skip 1 using 1:5 with lines lw 2 dt 2 lc rgb 'red' "
      << "title 'LEM Eq. 9, same inputs'\n"
      << "set xlabel 'critical depth Ds (m)'\nset ylabel 'realisations per 2 m'\nset yrange [0:*]\n"
-     << "set style fill transparent solid 0.5\nbin(x) = 2 * floor(x / 2) + 1\n"
-     << "plot '" << dir << "/probability_points.csv' skip 1 using (bin($10)):(1) smooth frequency "
-     << "with boxes lc rgb 'blue' title 'fdem DEM', '' skip 1 using (bin($8)):(1) smooth "
-        "frequency with boxes lc rgb 'red' title 'LEM Eq. 9'\n"
+     << "set key right top\nset style fill solid 0.6\nset boxwidth 0.9\nset xrange [0:" << plot_to
+     << "]\nbin(x) = 2 * floor(x / 2)\n"
+     << "plot '" << dir << "/probability_points.csv' skip 1 using (bin($10) + 0.5):(1) smooth "
+     << "frequency with boxes lc rgb 'blue' title 'fdem DEM', '' skip 1 using (bin($8) + 1.5):(1) "
+        "smooth frequency with boxes lc rgb 'red' title 'LEM Eq. 9'\n"
      << "unset multiplot\n";
   example::gnuplot(dir + "/probability.gp", gp.str());
 

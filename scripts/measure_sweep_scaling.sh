@@ -24,9 +24,11 @@ run() { # name, command...
   local name=$1
   shift
   rm -rf "$out/$name"
-  local TIMEFORMAT='%R %U %S' t
-  # Wall, user and system seconds of the run and its children (the ranks are mpirun's).
-  t=$({ time flock /tmp/fdem_cpu.lock "$@" --out "$out/$name" --fresh > "$out/$name.log" 2>&1; } 2>&1)
+  # Wall, user and system seconds of the run and its children (the ranks are mpirun's), timed
+  # inside the lock (the wait for it is not the run's).
+  local t
+  t=$(flock /tmp/fdem_cpu.lock bash -c 'TIMEFORMAT="%R %U %S"; { time "$@" > "$0" 2>&1; } 2>&1' \
+    "$out/$name.log" "$@" --out "$out/$name" --fresh)
   read -r wall user sys <<< "$t"
   times[$name]+="$wall "
   cpus[$name]+="$(awk -v u="$user" -v s="$sys" 'BEGIN { print u + s }') "
