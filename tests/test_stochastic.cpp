@@ -58,7 +58,7 @@ double var_se(double sigma2) { return sigma2 * std::sqrt(2.0 / (n_draws - 1)); }
 
 } // namespace
 
-TEST_CASE("uniforms lie in (0, 1) with the moments of U(0, 1); normals are standard") {
+TEST_CASE("uniforms lie in (0, 1) with the moments of U(0, 1), normals are standard") {
   std::vector<double> u, z;
   for (std::size_t i = 0; i < n_draws; ++i) {
     u.push_back(uniform01(3, i, 0));

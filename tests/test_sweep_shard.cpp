@@ -55,7 +55,7 @@ void run_shards(const sweep_spec& spec, std::size_t count) {
 
 } // namespace
 
-TEST_CASE("a shard is K of N with whole numbers 1 <= K <= N; anything else is refused") {
+TEST_CASE("a shard is K of N with whole numbers 1 <= K <= N, anything else is refused") {
   CHECK(parse_shard("3/8").index == 3);
   CHECK(parse_shard("3/8").count == 8);
   CHECK(parse_shard("1/1").count == 1);
