@@ -3,6 +3,7 @@
 #   bash scripts/install_deps.sh          # g++ cmake ninja-build pkg-config libeigen3-dev catch2
 #                                         # libbenchmark-dev gnuplot-nox python3-vtk9
 #                                         # libtomlplusplus-dev libcli11-dev
+#                                         # libopenmpi-dev openmpi-bin
 #   bash scripts/install_deps.sh --tsan   # also clang and libomp-dev (for the tsan preset)
 # Runs apt-get update only when something is missing. Works as root, or through sudo if present.
 set -euo pipefail
@@ -10,13 +11,14 @@ set -euo pipefail
 # python3-vtk9: the VTK reader test (tests/vtk/check_vtk.py) reads fdem's VTK files with VTK.
 # toml++ (scene files) and CLI11 (the runner's and the examples' options) are only for fdem's own
 # programs and tests: the library needs neither.
+# Open MPI: the release and ci presets build the MPI sweeps and test them under mpirun.
 packages=(g++ cmake ninja-build pkg-config libeigen3-dev catch2 libbenchmark-dev gnuplot-nox
-  python3-vtk9 libtomlplusplus-dev libcli11-dev)
+  python3-vtk9 libtomlplusplus-dev libcli11-dev libopenmpi-dev openmpi-bin)
 for arg in "$@"; do
   case "$arg" in
     --tsan) packages+=(clang libomp-dev) ;;
     -h | --help)
-      sed -n '2,7p' "$0"
+      sed -n '2,8p' "$0"
       exit 0
       ;;
     *)

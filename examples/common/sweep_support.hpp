@@ -8,7 +8,11 @@
 #include "slope_support.hpp"
 
 #include "fdem/excavation/staged.hpp"
+#include "fdem/sweep/shard.hpp"
 #include "fdem/sweep/sweep.hpp"
+#ifdef FDEM_HAS_MPI
+#include "fdem/sweep/mpi_runner.hpp"
+#endif
 #include "fdem/version.hpp"
 
 #include <algorithm>
@@ -23,13 +27,18 @@
 namespace example {
 
 /// The example options plus the sweep's: `--parallel auto|across|inside`, `--fresh`,
-/// `--resolution R` and `--step S` (depth search [m]), `--spacing S` (block size [m]). The DEM
-/// settings are those of every slope example (clipped cells, density scaling, the march).
+/// `--resolution R` and `--step S` (depth search [m]), `--spacing S` (block size [m]),
+/// `--shard K/N` (run shard K of N into its own CSV) and `--merge-shards N`. The DEM settings are
+/// those of every slope example (clipped cells, density scaling, the march).
 struct sweep_cli {
   options base;
   fdem::sweep::parallelism mode = fdem::sweep::parallelism::automatic;
   bool fresh = false;
   dem_settings dem{};
+  bool sharded = false;
+  fdem::sweep::shard_id shard{};
+  std::size_t merge_shards = 0; ///< > 0: merge that many shard files, then plot
+  std::string extra_signature;  ///< an example's own settings that change rows
 
   /// The settings that change a row: a CSV written under other ones is not resumed.
   std::string signature() const {
@@ -37,12 +46,15 @@ struct sweep_cli {
     os << "fdem " << fdem::version() << "; step " << dem.step << " m; resolution " << dem.resolution
        << " m; spacing " << dem.spacing << " m; clip " << dem.clip << "; density scaling "
        << dem.density_scaling << "; "
-       << (dem.march ? "march back " + std::to_string(dem.march_back) : std::string("bisect"));
+       << (dem.march ? "march back " + std::to_string(dem.march_back) : std::string("bisect"))
+       << extra_signature;
     return os.str();
   }
 };
 
-inline sweep_cli parse_sweep_cli(int argc, char** argv, const std::string& name) {
+/// The sweep options plus an example's own `extra` ones (listed by --help).
+inline sweep_cli parse_sweep_cli(int argc, char** argv, const std::string& name,
+                                 const std::vector<extra_option>& extra = {}) {
   sweep_cli c;
   CLI::App app(name, "reruns resume from DIR/" + name + "_points.csv; --fresh starts over");
   std::string threads = "auto", mode = "auto";
@@ -58,7 +70,24 @@ inline sweep_cli parse_sweep_cli(int argc, char** argv, const std::string& name)
           ->check(positive("m"));
   app.add_option("--spacing", c.dem.spacing, "m, joint spacing of every set (default 2)")
       ->check(positive("m"));
+  std::string shard;
+  app.add_option("--shard", shard,
+                 "K/N: run shard K of N into DIR/" + name +
+                     "_points.shard-K-of-N.csv (job arrays; then --merge-shards N)");
+  app.add_option("--merge-shards", c.merge_shards,
+                 "N: check and merge the N shard files into DIR/" + name + "_points.csv, then plot")
+      ->check(CLI::Range(std::size_t{1}, std::size_t{1000000}));
+  for (const auto& e : extra)
+    app.add_option(e.name, *e.value, e.help)->check(e.allowed);
+  app.footer("Under mpirun -np R (an MPI build) the points are shared over the R ranks; rank 0 "
+             "writes the CSV, byte for byte a serial run's.");
   parse_app(app, argc, argv, c.base, threads, name);
+  if (!shard.empty()) {
+    c.shard = fdem::sweep::parse_shard(shard);
+    c.sharded = true;
+  }
+  if (c.sharded && c.merge_shards > 0)
+    throw std::invalid_argument(name + ": --shard and --merge-shards exclude each other");
   c.mode = fdem::sweep::parse_parallelism(mode);
   if (c.base.quick) {
     if (!step->count()) c.dem.step = 8.0;
@@ -97,7 +126,9 @@ inline fdem::slope_scene sweep_scene(const fdem::slope_geometry& g, double theta
 
 /// Runs (or resumes) the sweep `<out>/<name>_points.csv`, longest points first by `cost`; exits
 /// with status 1 when points are still missing (a point threw, or the run was stopped), so that
-/// nothing plots half a figure.
+/// nothing plots half a figure. Under mpirun (an MPI build) the points are shared over the
+/// ranks and only rank 0 goes on to write the figure: the other ranks end here. `--shard K/N`
+/// runs that shard and ends; `--merge-shards N` merges the shards and goes on.
 inline fdem::sweep::sweep_result
 run_points(const sweep_cli& c, const std::string& name, std::vector<fdem::sweep::point> points,
            std::vector<std::string> result_columns, const fdem::sweep::problem& f,
@@ -109,20 +140,42 @@ run_points(const sweep_cli& c, const std::string& name, std::vector<fdem::sweep:
   o.threads = c.base.threads;
   o.fresh = c.fresh;
   o.signature = c.signature();
-  o.cost = std::move(cost);
-  auto r = fdem::sweep::run_sweep(spec, f, o);
+  o.cost = cost;
+  if (c.merge_shards > 0) {
+    fdem::sweep::merge_shards(spec, c.merge_shards, cost, o.signature);
+    std::cout << name << ": merged " << c.merge_shards << " shard(s) into " << spec.csv_path
+              << "\n";
+  }
+  const auto run_spec = c.sharded ? fdem::sweep::shard_spec(spec, c.shard, cost) : spec;
+#ifdef FDEM_HAS_MPI
+  static fdem::sweep::mpi_session mpi; // MPI only under a launcher; finalised at exit
+  auto r = fdem::sweep::run_sweep_mpi(run_spec, f, o);
+  const bool writer = mpi.rank() == 0;
+#else
+  auto r = fdem::sweep::run_sweep(run_spec, f, o);
+  const bool writer = true;
+#endif
   if (!r.complete) {
-    for (const auto& e : r.errors)
-      std::cerr << name << ": " << e << "\n";
-    std::cerr << name << ": " << r.remaining << " point(s) without a result; rerun to resume\n";
+    if (writer) {
+      for (const auto& e : r.errors)
+        std::cerr << name << ": " << e << "\n";
+      std::cerr << name << ": " << r.remaining << " point(s) without a result; rerun to resume\n";
+    }
     std::exit(1);
   }
-  std::cout << name << ": " << spec.points.size() << " points (" << r.resumed << " resumed, "
+  if (!writer) std::exit(0);
+  std::cout << name << ": " << run_spec.points.size() << " points (" << r.resumed << " resumed, "
             << r.computed << " computed "
             << (r.mode == fdem::sweep::parallelism::across_points ? "across points"
                                                                   : "inside each point")
             << " on " << r.threads << " thread(s)) in "
             << fdem::sweep::format_seconds(r.wall_seconds) << "\n";
+  if (c.sharded) {
+    std::cout << name << ": shard " << c.shard.index << "/" << c.shard.count << " complete in "
+              << run_spec.csv_path << "; when every shard is, run with --merge-shards "
+              << c.shard.count << "\n";
+    std::exit(0);
+  }
   return r;
 }
 
