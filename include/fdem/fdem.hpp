@@ -29,6 +29,7 @@
 #include "fdem/rockmass/joint_set.hpp"
 #include "fdem/rockmass/material.hpp"
 #include "fdem/scene/slope.hpp"
+#include "fdem/stability/factor_of_safety.hpp"
 #include "fdem/sweep/point.hpp"
 #include "fdem/sweep/progress.hpp"
 #include "fdem/sweep/result_file.hpp"

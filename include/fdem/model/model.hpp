@@ -73,11 +73,7 @@ public:
       } catch (const invalid_parameter& e) {
         throw invalid_parameter(std::string(e.what()) + " (material " + std::to_string(k) + ")");
       }
-      materials_.push_back({static_cast<T>(materials[k].normal_stiffness),
-                            static_cast<T>(materials[k].shear_stiffness),
-                            static_cast<T>(std::tan(materials[k].friction_angle)),
-                            static_cast<T>(materials[k].cohesion),
-                            static_cast<T>(materials[k].tensile_strength)});
+      materials_.push_back(coeffs_of(materials[k]));
     }
     material_defs_ = std::move(materials);
     check_shapes();
@@ -105,6 +101,24 @@ public:
   /// Smallest dimension of a block (its bounding box's smallest side).
   double min_dimension(int b) const { return min_dim_[idx(b)]; }
   const std::vector<joint_material>& materials() const { return material_defs_; }
+  /// Replaces material k (its definition and the contact loop's coefficients) in every contact
+  /// of that material, as strength reduction needs; a new stiffness also renews the blocks'
+  /// frequency bounds (the time-step limit). Contact states (slip, broken bonds) are kept.
+  void set_material(int k, const joint_material& m) {
+    detail::require(k >= 0 && k < static_cast<int>(material_defs_.size()), "material index", k,
+                    "is out of range");
+    try {
+      m.validate();
+    } catch (const invalid_parameter& e) {
+      throw invalid_parameter(std::string(e.what()) + " (material " + std::to_string(k) + ")");
+    }
+    auto& old = material_defs_[idx(k)];
+    const bool stiffness_changed =
+        old.normal_stiffness != m.normal_stiffness || old.shear_stiffness != m.shear_stiffness;
+    old = m;
+    materials_[idx(k)] = coeffs_of(m);
+    if (stiffness_changed) compute_omega_bounds();
+  }
 
   // --- contacts (read-only views for reports)
   int contact_block_i(int c) const { return ci_[idx(c)]; }
@@ -440,6 +454,11 @@ private:
   static unsigned all_dofs() { return D == 2 ? (dof_uy | dof_uz | dof_rx) : dof_all; }
   void check_block(int b) const {
     detail::require(b >= 0 && b < num_blocks(), "block index", b, "is out of range");
+  }
+  static material_coeffs<T> coeffs_of(const joint_material& m) {
+    return {static_cast<T>(m.normal_stiffness), static_cast<T>(m.shear_stiffness),
+            static_cast<T>(std::tan(m.friction_angle)), static_cast<T>(m.cohesion),
+            static_cast<T>(m.tensile_strength)};
   }
   static std::vector<joint_material> materials_of(const rock_mass<Space>& rm) {
     std::vector<joint_material> m;
