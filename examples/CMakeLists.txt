@@ -22,4 +22,5 @@ fdem_add_example(fig03 fig03.cpp)
 fdem_add_example(fig04 fig04.cpp)
 fdem_add_example(fig05 fig05.cpp)
 fdem_add_example(fig06 fig06.cpp)
+fdem_add_example(fos_depth fos_depth.cpp)
 # ---- end of example executables ----------------------------------------------------------------

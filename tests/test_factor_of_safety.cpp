@@ -236,7 +236,7 @@ TEST_CASE("a material that is set reaches the contact loop, and a new stiffness 
   CHECK(fdem::relax(st, m).verdict == fdem::verdict::failed);
 }
 
-TEST_CASE("one joint set (Fig. 13 scene): DEM F within 5 % of Eq. 8 at depths below Ds",
+TEST_CASE("one joint set (Fig. 13 scene): DEM F against Eq. 8 at depths below Ds",
           "[fos][slope][slow]") {
   fdem::relax_options relax;
   auto sm = wedge_model(relax);
@@ -256,16 +256,25 @@ TEST_CASE("one joint set (Fig. 13 scene): DEM F within 5 % of Eq. 8 at depths be
     }
   }
   REQUIRE(depths.size() == 3);
+  const auto o = wedge_fos_options(relax);
   for (std::size_t i = 0; i < depths.size(); ++i) {
-    const auto r = fdem::factor_of_safety(sm.model, st, states[i], wedge_fos_options(relax));
-    INFO("D " << depths[i] << " m: DEM F " << r.fos << " [" << r.stable_factor << ", "
-              << r.failed_factor << "], Eq. 8 " << eq8(depths[i]) << ", " << r.trials << " trials, "
-              << r.wall_seconds << " s; " << r.reason);
+    const double d = depths[i];
+    const auto r = fdem::factor_of_safety(sm.model, st, states[i], o);
+    // The band is the discretisation, not the answer: the plane that slides is the set-1 joint
+    // the cut exposes, whose foot lies within one horizontal plane spacing s / sin(theta) of the
+    // cut's foot either way (removal by centroid takes the slab in front of a plane whose foot
+    // lies just behind the face: the wedge is then the one of a cut that much deeper, the
+    // sawtooth of Fig. 3); on the 45 deg slope that spacing is as much depth. So F lies between
+    // Eq. 8 one spacing deeper and one spacing shallower, plus the search's half bracket.
+    const double spacing = 2.0 / std::sin(fdem::deg(wedge_theta)) * std::tan(fdem::deg(45));
+    const double lo = eq8(d + spacing) - o.tolerance / 2, hi = eq8(d - spacing) + o.tolerance / 2;
+    INFO("D " << d << " m: DEM F " << r.fos << " [" << r.stable_factor << ", " << r.failed_factor
+              << "], Eq. 8 " << eq8(d) << " (" << 100 * (r.fos / eq8(d) - 1) << " %), band [" << lo
+              << ", " << hi << "], " << r.trials << " trials, " << r.wall_seconds << " s; "
+              << r.reason);
     REQUIRE(r.found);
-    // 5 %: the discretisation error Fig. 13 documents for this scene (the removed toe blocks
-    // and the staircase face shorten the sliding surface per weight: Ds 3.1 % below Eq. 9 at
-    // theta 65 deg), which Eq. 8's F carries at every depth; the search adds at most 0.005.
-    CHECK(std::abs(r.fos / eq8(depths[i]) - 1) <= 0.05);
+    CHECK(r.fos >= lo);
+    CHECK(r.fos <= hi);
     check_materials(sm.model, before);
   }
 }
@@ -284,10 +293,12 @@ TEST_CASE("one joint set: F at the DEM's own Ds is 1 within the two searches' br
   REQUIRE(ds.found);
   const auto o = wedge_fos_options(relax);
   const auto r = fdem::factor_of_safety(sm.model, st, o);
-  // Ds is stable, so F >= 1 (to the search's tolerance); the stage one resolution deeper fails,
-  // so F(Ds) exceeds 1 by at most what one stage changes F, estimated by Eq. 8's change over
-  // the depth bracket [Ds, first failed depth].
-  const double bracket = eq8(ds.depth) - eq8(ds.failed_depth);
+  // Ds is stable, so F >= 1 (to the search's tolerance). The stage one resolution deeper fails,
+  // so F(Ds) exceeds 1 by at most what F changes between the two stages: Eq. 8's change over
+  // the depth bracket widened by one set-1 plane spacing (the next stage may expose the toe of
+  // the next plane, the sawtooth of the test above).
+  const double spacing = 2.0 / std::sin(fdem::deg(wedge_theta)) * std::tan(fdem::deg(45));
+  const double bracket = eq8(ds.depth) - eq8(ds.failed_depth + spacing);
   INFO("Ds " << ds.depth << " m (failed " << ds.failed_depth << " m): DEM F " << r.fos << " ["
              << r.stable_factor << ", " << r.failed_factor << "], Eq. 8 " << eq8(ds.depth)
              << ", bracket effect " << bracket << "; " << r.reason);

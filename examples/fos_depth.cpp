@@ -1,0 +1,268 @@
+// Beyond the paper: the factor of safety F(D) of the cut at each depth, by DEM strength reduction
+// (fdem::factor_of_safety from each stage's equilibrium) beside the LEM's Eq. 8, for Table 1's
+// joint (c 0.2 MPa, phi 30 deg) at theta 60-75 deg, with three sets of joints (Table 1) and with
+// one (set 1 the joint, sets 2 and 3 intact rock). Stages every 4 m until the first that fails;
+// that stage's F (< 1) comes from its start (the cut made, not yet relaxed). Three sets also get
+// the depths of Table 1 (the paper's DEM depth and fdem's), each a branch off the 4 m path.
+#include "common/slope_support.hpp"
+
+#include "fdem/stability/factor_of_safety.hpp"
+
+#include <algorithm>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <sstream>
+
+using namespace fdem;
+
+namespace {
+
+using state = model_state<plane_strain, double>;
+
+/// One slope: a theta and a number of joint sets, its model and the states F is computed from.
+struct config {
+  double theta = 0;
+  int sets = 0;
+  slope_geometry g;
+  std::vector<double> extra_depths; ///< Table 1's depths, off the 4 m path
+  relax_options relax;
+  std::unique_ptr<slope_model<plane_strain>> sm;
+  struct depth_state {
+    double depth;
+    bool stable; ///< the stage stood at full strength (else `s` is its unrelaxed start)
+    state s;
+  };
+  std::vector<depth_state> states;
+  int blocks = 0;
+  double stage_seconds = 0;
+};
+
+/// One F: a depth of a config.
+struct point {
+  std::size_t cfg, at;
+  fos_result r;
+  double wall = 0;
+};
+
+} // namespace
+
+int main(int argc, char** argv) try {
+  const example::stopwatch clock;
+  std::string thetas_text, step_text, tol_text, sets_text = "3,1", parallel_mode = "auto",
+                                                tensile = "0.6", at_text, per_round_text;
+  const auto opt = example::parse_with(
+      argc, argv, "fos_depth",
+      {{"--theta", "comma-separated joint inclinations [deg] (default 60,65,70,75)", &thetas_text},
+       {"--sets", "comma-separated numbers of joint sets, 1 or 3 (default 3,1)", &sets_text},
+       {"--step", "m, depth between stages (default 4; 8 with --quick)", &step_text},
+       {"--tolerance", "width of the final F bracket (default 0.01; 0.05 with --quick)", &tol_text},
+       {"--tensile", "MPa, tensile strength of the joints (default 0.6, as Table 1)", &tensile},
+       {"--at", "m, only this depth (a branch off the staged path): the cost of one F", &at_text},
+       {"--per-round",
+        "F values tried per round (default 2; 1 = bisection; fos_options::trials_per_round)",
+        &per_round_text},
+       {"--parallel", example::parallel_help(), &parallel_mode}});
+  example::apply_threads(opt);
+  const double step =
+      step_text.empty() ? (opt.quick ? 8.0 : 4.0) : example::number("--step", step_text);
+  detail::require_positive("--step [m]", step);
+  const double tolerance =
+      tol_text.empty() ? (opt.quick ? 0.05 : 0.01) : example::number("--tolerance", tol_text);
+  detail::require_positive("--tolerance", tolerance);
+  const double at = at_text.empty() ? NAN : example::number("--at", at_text);
+  const int per_round =
+      per_round_text.empty() ? 2 : static_cast<int>(example::number("--per-round", per_round_text));
+  auto list = [](const std::string& text, const std::string& name) {
+    std::vector<double> v;
+    std::stringstream ss(text);
+    for (std::string t; std::getline(ss, t, ',');)
+      v.push_back(example::number(name, t));
+    return v;
+  };
+  std::vector<double> thetas =
+      opt.quick ? std::vector<double>{65} : std::vector<double>{60, 65, 70, 75};
+  if (!thetas_text.empty()) thetas = list(thetas_text, "--theta");
+  std::vector<int> set_counts;
+  for (const double s : list(sets_text, "--sets")) {
+    detail::require(s == 1 || s == 3, "--sets entry", s, "must be 1 or 3");
+    set_counts.push_back(static_cast<int>(s));
+  }
+  const auto j = example::joint(0.2, 30, example::number("--tensile", tensile));
+  const auto st = example::strength(j);
+  const double alpha = deg(45);
+  // Table 1's depths (docs/REPRODUCTION.md): the paper's DEM and fdem's (sigma_t 0.6 MPa).
+  const std::map<double, std::vector<double>> table1_depths{
+      {60, {31, 40}}, {65, {32, 47}}, {70, {36.5, 56}}, {75, {44, 69}}};
+  example::dem_settings d;
+
+  std::vector<config> cfgs;
+  for (const double th : thetas) {
+    const auto eq9 = lem::critical_depth_triangle(alpha, deg(th), st, example::unit_weight);
+    if (!eq9.exists) throw std::runtime_error("theta " + std::to_string(th) + ": " + eq9.reason);
+    for (const int n : set_counts) {
+      config c;
+      c.theta = th;
+      c.sets = n;
+      c.g = slope_geometry::holding_triangle(alpha, deg(th), eq9.depth);
+      const auto t1 = table1_depths.find(th);
+      if (!std::isnan(at))
+        c.extra_depths = {at};
+      else if (n == 3 && t1 != table1_depths.end() && j.tensile_strength == 0.6e6)
+        c.extra_depths = t1->second;
+      cfgs.push_back(std::move(c));
+    }
+  }
+
+  // Phase 1, per slope: stages every `step` from the unexcavated slope to the first failure,
+  // keeping each stage's state (the branches to Table 1's depths start from the 4 m path).
+  std::vector<double> cost;
+  for (const auto& c : cfgs)
+    cost.push_back(c.g.height() * c.g.width);
+  example::run_jobs(cfgs.size(), cost, parallel_mode, [&](std::size_t i) {
+    auto& c = cfgs[i];
+    const example::stopwatch t;
+    c.relax.energy_window_steps = d.energy_window_steps;
+    c.sm = std::make_unique<slope_model<plane_strain>>(
+        example::build(example::scene(c.g, c.theta, j, c.sets, d), d, c.relax));
+    auto& sm = *c.sm;
+    c.blocks = sm.model.num_blocks();
+    c.relax = slope_relax_defaults(sm.scene, c.relax);
+    const auto proc = excavation_procedure::vertical();
+    example::stepper stp;
+    sm.model.begin_stage();
+    if (relax(stp, sm.model, c.relax).verdict != verdict::stable)
+      throw std::runtime_error("the unexcavated slope does not stand");
+    // Excavates to `depth` from the current state and relaxes; records the stage's state.
+    auto stage = [&](double depth) {
+      excavate(sm, proc.at(sm.scene.geometry, depth));
+      const state start = sm.model.save();
+      sm.model.begin_stage();
+      const bool stable = relax(stp, sm.model, c.relax).verdict == verdict::stable;
+      c.states.push_back({depth, stable, stable ? sm.model.save() : start});
+      return stable;
+    };
+    double prev = 0;
+    const double top = proc.max_depth(sm.scene.geometry);
+    for (double depth = step; depth <= top + 1e-9; depth += step) {
+      for (const double e : c.extra_depths)
+        if (e > prev && e < depth) {
+          const state here = sm.model.save();
+          stage(e);
+          sm.model.restore(here);
+        }
+      if (depth > at) break; // --at: the path need go no deeper
+      prev = depth;
+      if (!stage(depth)) break;
+    }
+    c.stage_seconds = t.seconds();
+    std::ostringstream line;
+    line << "theta " << c.theta << " deg, " << c.sets << " set(s): " << c.states.size()
+         << " stages, " << c.blocks << " blocks, " << example::fixed(c.stage_seconds, 1) << " s\n";
+    example::say(line.str());
+  });
+
+  // Phase 2, every (slope, depth): F by strength reduction of the joint sets from that state,
+  // each on its own copy of the slope's model (the copies step on one thread when across).
+  std::vector<point> pts;
+  cost.clear();
+  for (std::size_t i = 0; i < cfgs.size(); ++i)
+    for (std::size_t k = 0; k < cfgs[i].states.size(); ++k) {
+      if (!std::isnan(at) && cfgs[i].states[k].depth != at) continue;
+      pts.push_back({i, k, {}, 0});
+      cost.push_back(static_cast<double>(cfgs[i].blocks));
+    }
+  const auto mode = example::run_jobs(pts.size(), cost, parallel_mode, [&](std::size_t q) {
+    auto& p = pts[q];
+    const auto& c = cfgs[p.cfg];
+    const example::stopwatch t;
+    auto m = c.sm->model;
+    fos_options o;
+    o.tolerance = tolerance;
+    o.trials_per_round = per_round;
+    o.relax = c.relax;
+    for (int k = 0; k < c.sets; ++k)
+      o.materials.push_back(k); // the joint sets; intact rock keeps its strength (Eq. 8's wedge)
+    p.r = factor_of_safety(m, example::stepper{}, c.states[p.at].s, o);
+    p.wall = t.seconds();
+    std::ostringstream line;
+    line << "theta " << c.theta << ", " << c.sets << " set(s), D " << c.states[p.at].depth
+         << " m: F " << example::fixed(p.r.fos, 3) << " (" << p.r.trials << " trials, "
+         << example::fixed(p.wall, 1) << " s)\n";
+    example::say(line.str());
+  });
+
+  std::sort(pts.begin(), pts.end(), [&](const point& a, const point& b) {
+    const auto &ca = cfgs[a.cfg], &cb = cfgs[b.cfg];
+    if (ca.theta != cb.theta) return ca.theta < cb.theta;
+    if (ca.sets != cb.sets) return ca.sets > cb.sets;
+    return ca.states[a.at].depth < cb.states[b.at].depth;
+  });
+  const std::string dir = opt.out;
+  example::csv out("theta_deg,sets,depth_m,fos_dem,fos_lem");
+  example::text_table t{{"theta [deg]", "sets", "D [m]", "stage at full strength", "DEM F",
+                         "bracket", "Eq. 8 F", "DEM vs Eq. 8", "trials", "wall [s]"},
+                        {}};
+  std::map<double, std::vector<std::string>> per_theta; // gnuplot data rows per theta
+  for (const auto& p : pts) {
+    const auto& c = cfgs[p.cfg];
+    const auto& ds = c.states[p.at];
+    const double lem =
+        lem::factor_of_safety_triangle(alpha, deg(c.theta), ds.depth, st, example::unit_weight);
+    out.row(c.theta, c.sets, ds.depth, p.r.fos, lem);
+    std::ostringstream row;
+    row.precision(10);
+    row << c.sets << "," << ds.depth << "," << p.r.fos << "," << lem;
+    per_theta[c.theta].push_back(row.str());
+    t.add({example::fixed(c.theta, 0), std::to_string(c.sets), example::fixed(ds.depth, 1),
+           ds.stable ? "stable" : "failed", example::fixed(p.r.fos, 3),
+           "[" + example::fixed(p.r.stable_factor, 3) + ", " +
+               example::fixed(p.r.failed_factor, 3) + "]",
+           example::fixed(lem, 3), example::percent(p.r.fos, lem), std::to_string(p.r.trials),
+           example::fixed(p.wall, 1)});
+  }
+  out.write(dir + "/fos_depth.csv");
+
+  for (const auto& [theta, rows] : per_theta) {
+    const std::string base = dir + "/fos_depth_theta" + example::fixed(theta, 0);
+    std::string data = "sets,depth_m,fos_dem,fos_lem\n";
+    for (const auto& r : rows)
+      data += r + "\n";
+    io::write_file_atomic(base + ".dat", data);
+    const double th = deg(theta), tp = std::tan(j.friction_angle);
+    std::ostringstream gp;
+    gp << "set terminal pngcairo size 900,600 font ',11'\n"
+       << "set output '" << base << ".png'\n"
+       << "set datafile separator ','\n"
+       << "set title 'F(D), theta " << theta << " deg: DEM strength reduction and LEM Eq. 8 (c "
+       << j.cohesion / 1e6 << " MPa, phi 30 deg, sigma\\_t " << j.tensile_strength / 1e6
+       << " MPa), alpha 45 deg'\n"
+       << "set xlabel 'excavation depth D (m)'\nset ylabel 'factor of safety F'\n"
+       << "set key right top\nset grid\nset xrange [0:*]\nset yrange [0:4]\n"
+       << "eq8(x) = 2*" << j.cohesion << "/(" << example::unit_weight << "*x*sin(" << th << ")*cos("
+       << th << ")) + " << tp << "/tan(" << th << ")\n"
+       << "plot [2:*] eq8(x) with lines lw 2 lc rgb 'gray30' title 'LEM, Eq. 8', 1 with lines "
+          "dt 2 lc rgb 'black' notitle, '"
+       << base
+       << ".dat' skip 1 using 2:($1 == 3 ? $3 : 1/0) with linespoints pt 7 ps 1.2 lw 2 lc rgb "
+          "'red' title 'DEM, three sets of joints', '' skip 1 using 2:($1 == 1 ? $3 : 1/0) with "
+          "linespoints pt 5 ps 1.2 lw 2 lc rgb 'blue' title 'DEM, one set (sets 2, 3 intact)'\n";
+    example::gnuplot(base + ".gp", gp.str());
+  }
+
+  std::cout << "\nF(D): DEM strength reduction (c / F, tan(phi) / F, sigma_t / F on the joint "
+               "sets; intact rock unreduced) from each stage's equilibrium, tolerance "
+            << tolerance << ", against Eq. 8. Joint c 0.2 MPa, phi 30 deg, sigma_t "
+            << j.tensile_strength / 1e6 << " MPa; alpha 45 deg; plane strain, 2 m blocks clipped; "
+            << "stages every " << step << " m; 'failed' rows: F of that stage from its start; "
+            << (mode == sweep::parallelism::across_points ? "points in parallel"
+                                                          : "every thread inside each point")
+            << ".\n";
+  t.print();
+  std::cout << "CSV " << dir << "/fos_depth.csv, plots " << dir << "/fos_depth_theta*.png\n"
+            << "wall time: " << clock.seconds() << " s\n";
+  return 0;
+} catch (const std::exception& e) {
+  std::cerr << "fos_depth: " << e.what() << "\n";
+  return 2;
+}
