@@ -12,6 +12,7 @@
 #include <iostream>
 #include <map>
 #include <memory>
+#include <numeric>
 #include <sstream>
 
 using namespace fdem;
@@ -50,7 +51,8 @@ struct point {
 int main(int argc, char** argv) try {
   const example::stopwatch clock;
   std::string thetas_text, step_text, tol_text, sets_text = "3,1", parallel_mode = "auto",
-                                                tensile = "0.6", at_text, per_round_text;
+                                                tensile = "0.6", at_text, per_round_text,
+                                                reduce_tensile = "yes", reduce_intact = "no";
   const auto opt = example::parse_with(
       argc, argv, "fos_depth",
       {{"--theta", "comma-separated joint inclinations [deg] (default 60,65,70,75)", &thetas_text},
@@ -62,6 +64,9 @@ int main(int argc, char** argv) try {
        {"--per-round",
         "F values tried per round (default 2; 1 = bisection; fos_options::trials_per_round)",
         &per_round_text},
+       {"--reduce-tensile", "yes|no: divide sigma_t by F too (default yes)", &reduce_tensile},
+       {"--reduce-intact", "yes|no: reduce the intact rock's strength too (default no)",
+        &reduce_intact},
        {"--parallel", example::parallel_help(), &parallel_mode}});
   example::apply_threads(opt);
   const double step =
@@ -73,6 +78,12 @@ int main(int argc, char** argv) try {
   const double at = at_text.empty() ? NAN : example::number("--at", at_text);
   const int per_round =
       per_round_text.empty() ? 2 : static_cast<int>(example::number("--per-round", per_round_text));
+  auto yes_no = [](const std::string& name, const std::string& v) {
+    detail::require(v == "yes" || v == "no", name.c_str(), v, "must be yes or no");
+    return v == "yes";
+  };
+  const bool cut_tensile = yes_no("--reduce-tensile", reduce_tensile);
+  const bool cut_intact = yes_no("--reduce-intact", reduce_intact);
   auto list = [](const std::string& text, const std::string& name) {
     std::vector<double> v;
     std::stringstream ss(text);
@@ -172,6 +183,40 @@ int main(int argc, char** argv) try {
       pts.push_back({i, k, {}, 0});
       cost.push_back(static_cast<double>(cfgs[i].blocks));
     }
+  // Output order (theta, three sets first, depth); the CSV is rewritten after every point, so a
+  // killed run keeps the points it finished.
+  std::vector<std::size_t> order(pts.size());
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    const auto &ca = cfgs[pts[a].cfg], &cb = cfgs[pts[b].cfg];
+    if (ca.theta != cb.theta) return ca.theta < cb.theta;
+    return ca.sets > cb.sets;
+  });
+  {
+    std::vector<point> sorted;
+    std::vector<double> sorted_cost;
+    for (const std::size_t q : order) {
+      sorted.push_back(pts[q]);
+      sorted_cost.push_back(cost[q]);
+    }
+    pts = std::move(sorted);
+    cost = std::move(sorted_cost);
+  }
+  const std::string dir = opt.out;
+  auto lem_at = [&](const point& p) {
+    const auto& c = cfgs[p.cfg];
+    return lem::factor_of_safety_triangle(alpha, deg(c.theta), c.states[p.at].depth, st,
+                                          example::unit_weight);
+  };
+  std::vector<char> done(pts.size(), 0);
+  auto write_csv = [&]() {
+    example::csv out("theta_deg,sets,depth_m,fos_dem,fos_lem");
+    for (std::size_t q = 0; q < pts.size(); ++q)
+      if (done[q])
+        out.row(cfgs[pts[q].cfg].theta, cfgs[pts[q].cfg].sets,
+                cfgs[pts[q].cfg].states[pts[q].at].depth, pts[q].r.fos, lem_at(pts[q]));
+    out.write(dir + "/fos_depth.csv");
+  };
   const auto mode = example::run_jobs(pts.size(), cost, parallel_mode, [&](std::size_t q) {
     auto& p = pts[q];
     const auto& c = cfgs[p.cfg];
@@ -190,16 +235,15 @@ int main(int argc, char** argv) try {
          << " m: F " << example::fixed(p.r.fos, 3) << " (" << p.r.trials << " trials, "
          << example::fixed(p.wall, 1) << " s)\n";
     example::say(line.str());
+#ifdef _OPENMP
+#pragma omp critical(fos_depth_csv)
+#endif
+    {
+      done[q] = 1;
+      write_csv();
+    }
   });
 
-  std::sort(pts.begin(), pts.end(), [&](const point& a, const point& b) {
-    const auto &ca = cfgs[a.cfg], &cb = cfgs[b.cfg];
-    if (ca.theta != cb.theta) return ca.theta < cb.theta;
-    if (ca.sets != cb.sets) return ca.sets > cb.sets;
-    return ca.states[a.at].depth < cb.states[b.at].depth;
-  });
-  const std::string dir = opt.out;
-  example::csv out("theta_deg,sets,depth_m,fos_dem,fos_lem");
   example::text_table t{{"theta [deg]", "sets", "D [m]", "stage at full strength", "DEM F",
                          "bracket", "Eq. 8 F", "DEM vs Eq. 8", "trials", "wall [s]"},
                         {}};
@@ -207,9 +251,7 @@ int main(int argc, char** argv) try {
   for (const auto& p : pts) {
     const auto& c = cfgs[p.cfg];
     const auto& ds = c.states[p.at];
-    const double lem =
-        lem::factor_of_safety_triangle(alpha, deg(c.theta), ds.depth, st, example::unit_weight);
-    out.row(c.theta, c.sets, ds.depth, p.r.fos, lem);
+    const double lem = lem_at(p);
     std::ostringstream row;
     row.precision(10);
     row << c.sets << "," << ds.depth << "," << p.r.fos << "," << lem;
@@ -221,7 +263,6 @@ int main(int argc, char** argv) try {
            example::fixed(lem, 3), example::percent(p.r.fos, lem), std::to_string(p.r.trials),
            example::fixed(p.wall, 1)});
   }
-  out.write(dir + "/fos_depth.csv");
 
   for (const auto& [theta, rows] : per_theta) {
     const std::string base = dir + "/fos_depth_theta" + example::fixed(theta, 0);
@@ -250,10 +291,12 @@ int main(int argc, char** argv) try {
     example::gnuplot(base + ".gp", gp.str());
   }
 
-  std::cout << "\nF(D): DEM strength reduction (c / F, tan(phi) / F, sigma_t / F on the joint "
-               "sets; intact rock unreduced) from each stage's equilibrium, tolerance "
-            << tolerance << ", against Eq. 8. Joint c 0.2 MPa, phi 30 deg, sigma_t "
-            << j.tensile_strength / 1e6 << " MPa; alpha 45 deg; plane strain, 2 m blocks clipped; "
+  std::cout << "\nF(D): DEM strength reduction (c / F, tan(phi) / F"
+            << (cut_tensile ? ", sigma_t / F" : ", sigma_t kept") << " on the joint sets"
+            << (cut_intact ? " and the intact rock" : "; intact rock unreduced")
+            << ") from each stage's equilibrium, tolerance " << tolerance
+            << ", against Eq. 8. Joint c 0.2 MPa, phi 30 deg, sigma_t " << j.tensile_strength / 1e6
+            << " MPa; alpha 45 deg; plane strain, 2 m blocks clipped; "
             << "stages every " << step << " m; 'failed' rows: F of that stage from its start; "
             << (mode == sweep::parallelism::across_points ? "points in parallel"
                                                           : "every thread inside each point")

@@ -21,9 +21,11 @@ namespace fdem {
 
 /// Settings of a strength-reduction search.
 struct fos_options {
-  double tolerance = 0.01;      ///< stop when [stable F, failed F] is at most this wide
-  double start = 1.0;           ///< first trial: the state's own strengths
-  double expansion = 2.0;       ///< bracketing: each trial F is the last one times this
+  double tolerance = 0.01; ///< stop when [stable F, failed F] is at most this wide
+  double start = 1.0;      ///< first trial: the state's own strengths
+  /// Bracketing: each trial F is the last one times this (1.5 takes 11 trials to 0.01 for F in
+  /// [1, 1.5], where 2 takes 13).
+  double expansion = 1.5;
   double max_factor = 64;       ///< no failure up to this F: reported as not found
   double min_factor = 1.0 / 64; ///< the state fails at `start`: search down to this F
   /// F values tried per round: k-section of the bracket (k = 1 is bisection). The trials of a
