@@ -55,19 +55,27 @@ int main(int argc, char** argv) try {
                                                 reduce_tensile = "yes", reduce_intact = "no";
   const auto opt = example::parse_with(
       argc, argv, "fos_depth",
-      {{"--theta", "comma-separated joint inclinations [deg] (default 60,65,70,75)", &thetas_text},
-       {"--sets", "comma-separated numbers of joint sets, 1 or 3 (default 3,1)", &sets_text},
-       {"--step", "m, depth between stages (default 4; 8 with --quick)", &step_text},
-       {"--tolerance", "width of the final F bracket (default 0.01; 0.05 with --quick)", &tol_text},
-       {"--tensile", "MPa, tensile strength of the joints (default 0.6, as Table 1)", &tensile},
-       {"--at", "m, only this depth (a branch off the staged path): the cost of one F", &at_text},
+      {{"--theta", "comma-separated joint inclinations [deg] (default 60,65,70,75)", &thetas_text,
+        example::number_list(example::number_in(0, 90, true, true, "deg"))},
+       {"--sets", "comma-separated numbers of joint sets, 1 or 3 (default 3,1)", &sets_text,
+        example::number_list(example::one_of({"1", "3"}))},
+       {"--step", "m, depth between stages (default 4; 8 with --quick)", &step_text,
+        example::positive("m")},
+       {"--tolerance", "width of the final F bracket (default 0.01; 0.05 with --quick)", &tol_text,
+        example::positive()},
+       {"--tensile", "MPa, tensile strength of the joints (default 0.6, as Table 1)", &tensile,
+        example::non_negative("MPa")},
+       {"--at", "m, only this depth (a branch off the staged path): the cost of one F", &at_text,
+        example::positive("m")},
        {"--per-round",
         "F values tried per round (default 2; 1 = bisection; fos_options::trials_per_round)",
-        &per_round_text},
-       {"--reduce-tensile", "yes|no: divide sigma_t by F too (default yes)", &reduce_tensile},
+        &per_round_text, example::one_of({"1", "2", "3", "4"})},
+       {"--reduce-tensile", "yes|no: divide sigma_t by F too (default yes)", &reduce_tensile,
+        example::one_of({"yes", "no"})},
        {"--reduce-intact", "yes|no: reduce the intact rock's strength too (default no)",
-        &reduce_intact},
-       {"--parallel", example::parallel_help(), &parallel_mode}});
+        &reduce_intact, example::one_of({"yes", "no"})},
+       {"--parallel", example::parallel_help(), &parallel_mode,
+        example::one_of({"auto", "across", "inside"})}});
   example::apply_threads(opt);
   const double step =
       step_text.empty() ? (opt.quick ? 8.0 : 4.0) : example::number("--step", step_text);
