@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Builds fdem in release and runs every paper figure and table example that exists (fig03-fig13,
-# table1, table4 with Fig. 15's analogue; fos_depth, F(D) beyond the paper), each writing into results/<name>/, then writes
-# results/index.md with every plot, the paper-versus-fdem tables each example prints, and the
-# wall time of each example.
+# table1, table4 with Fig. 15's analogue) and fos_depth (F(D), beyond the paper), each writing
+# into results/<name>/, then writes results/index.md with every plot, the paper-versus-fdem
+# tables each example prints, and the wall time of each example.
 #   bash scripts/reproduce.sh                      # build/release (the release preset), all
 #   bash scripts/reproduce.sh --quick              # the examples' coarse settings (smoke test)
 #   bash scripts/reproduce.sh --fresh              # delete each results/<name>/ first (no resume)
