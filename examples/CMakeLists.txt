@@ -26,6 +26,7 @@ fdem_add_example(fig03 fig03.cpp)
 fdem_add_example(fig04 fig04.cpp)
 fdem_add_example(fig05 fig05.cpp)
 fdem_add_example(fig06 fig06.cpp)
+fdem_add_example(fos_depth fos_depth.cpp)
 fdem_add_example(vtk_slope vtk_slope.cpp)
 fdem_add_example(table4 table4.cpp)
 # ---- end of example executables ----------------------------------------------------------------
