@@ -44,6 +44,7 @@ fdem_add_test(test_strength test_strength.cpp)
 fdem_add_test(test_plane_strain_vs_3d test_plane_strain_vs_3d.cpp)
 fdem_add_test(test_determinism test_determinism.cpp)
 fdem_add_test(test_slope test_slope.cpp)
+fdem_add_test(test_fuzz_geometry test_fuzz_geometry.cpp)
 # ---- end of test executables -------------------------------------------------------------------
 
 # ---- downstream consumers ----------------------------------------------------------------------
