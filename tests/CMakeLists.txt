@@ -45,6 +45,14 @@ fdem_add_test(test_plane_strain_vs_3d test_plane_strain_vs_3d.cpp)
 fdem_add_test(test_determinism test_determinism.cpp)
 fdem_add_test(test_slope test_slope.cpp)
 fdem_add_test(test_fuzz_geometry test_fuzz_geometry.cpp)
+fdem_add_test(test_checkpoint test_checkpoint.cpp)
+# The program test_checkpoint kills mid-run and resumes (fork/exec).
+add_executable(checkpoint_child checkpoint_child.cpp)
+target_link_libraries(checkpoint_child PRIVATE fdem::fdem)
+fdem_target_warnings(checkpoint_child)
+add_dependencies(test_checkpoint checkpoint_child)
+target_compile_definitions(test_checkpoint
+                           PRIVATE FDEM_CHECKPOINT_CHILD="$<TARGET_FILE:checkpoint_child>")
 # ---- end of test executables -------------------------------------------------------------------
 
 # ---- downstream consumers ----------------------------------------------------------------------

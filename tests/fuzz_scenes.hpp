@@ -199,7 +199,7 @@ inline scene random_scene(std::uint64_t seed, double max_blocks_2d = 400,
     return std::abs(m.determinant());
   };
   for (int tries = 0; det() < 5e-3 && tries < 100; ++tries)
-    normals.back() = random_direction(r, in_yz);
+    normals[static_cast<std::size_t>(1 + tries % (cutting - 1))] = random_direction(r, in_yz);
   // Spacings log-uniform in [size/50, size], then the coarsest sets widened until the cell count
   // fits the budget (the finest set keeps its spacing).
   std::vector<double> spacing;

@@ -5,11 +5,15 @@
 
 #include "fdem/excavation/procedure.hpp"
 #include "fdem/integrate/relax.hpp"
+#include "fdem/io/checkpoint_file.hpp"
 #include "fdem/scene/slope.hpp"
 
 #include <chrono>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <string>
+#include <typeinfo>
 #include <utility>
 #include <vector>
 
@@ -95,6 +99,11 @@ struct critical_depth_options {
   enum refine_type { bisect, march };
   refine_type refine = bisect;
   int march_back = 1; ///< coarse stable stages to back off before marching (`march` only)
+  /// Checkpoint file ("" = none): written atomically after every finished stage; a search
+  /// started with an existing checkpoint of the same model, settings and stepper type resumes
+  /// from its last finished stage, bitwise as if never interrupted, and one of another search
+  /// is refused. A finished search's checkpoint returns its result at once.
+  std::string checkpoint;
 
   void validate() const {
     detail::require(march_back >= 0, "critical_depth_options.march_back", march_back,
@@ -120,6 +129,78 @@ struct critical_depth_result {
   std::vector<stage_record> history; ///< every stage in the order run
   relax_result failure;              ///< the failed stage that closed the bracket
 };
+
+namespace detail {
+
+/// A critical-depth search's identity for its checkpoint: the model (io::fingerprint, state
+/// included), the slope geometry the procedure cuts, every search and relaxation setting except
+/// the checkpoint path, and the stepper type.
+template <class Space, class T>
+std::uint64_t search_fingerprint(const slope_model<Space, T>& sm, const critical_depth_options& o,
+                                 const char* stepper_type) {
+  std::uint64_t h = io::fingerprint(sm.model);
+  auto mix = [&h](const auto& v) { h = io::fnv1a(&v, sizeof(v), h); };
+  const auto& g = sm.scene.geometry;
+  for (double v : {g.alpha, g.width, g.slope_run, g.base, g.length_x})
+    mix(v);
+  mix(o.procedure.kind);
+  for (double v : {o.procedure.final_depth, o.step, o.resolution, o.max_depth})
+    mix(v);
+  mix(o.monitor);
+  mix(o.refine);
+  mix(o.march_back);
+  const relax_options& r = o.relax;
+  for (double v : {r.tolerance, r.kinetic_tolerance, r.failure_distance, r.time_step,
+                   r.time_step_factor, r.reference_force, r.moving_fraction})
+    mix(v);
+  for (long v :
+       {r.max_steps, static_cast<long>(r.check_interval), static_cast<long>(r.confirmations),
+        static_cast<long>(r.energy_windows), r.energy_window_steps})
+    mix(v);
+  for (const auto& c : sm.section_centroid)
+    mix(c);
+  return io::fnv1a(stepper_type, std::strlen(stepper_type), h);
+}
+
+inline void put_result(io::byte_writer& w, const critical_depth_result& r) {
+  w.put(r.found);
+  w.put(r.depth);
+  w.put(r.failed_depth);
+  w.put(r.stages);
+  w.put(r.steps);
+  w.put(r.wall_seconds);
+  w.put(r.reason);
+  w.put<std::uint64_t>(r.history.size());
+  for (const auto& s : r.history) {
+    w.put(s.depth);
+    w.put(s.removed);
+    io::put_relax(w, s.relax);
+    w.put(s.monitor_displacement);
+  }
+  io::put_relax(w, r.failure);
+}
+
+inline critical_depth_result get_result(io::byte_reader& r) {
+  critical_depth_result x;
+  x.found = r.get<bool>();
+  x.depth = r.get<double>();
+  x.failed_depth = r.get<double>();
+  x.stages = r.get<int>();
+  x.steps = r.get<long>();
+  x.wall_seconds = r.get<double>();
+  x.reason = r.get_string();
+  x.history.resize(r.get<std::uint64_t>());
+  for (auto& s : x.history) {
+    s.depth = r.get<double>();
+    s.removed = r.get<int>();
+    s.relax = io::get_relax(r);
+    s.monitor_displacement = r.get<double>();
+  }
+  x.failure = io::get_relax(r);
+  return x;
+}
+
+} // namespace detail
 
 /// Excavates stage by stage until the first stage that is not stable, then refines the bracket
 /// [last stable, first failed] until it is no wider than the resolution: by bisection, each
@@ -154,34 +235,88 @@ critical_depth_result find_critical_depth(slope_model<Space, T>& sm, Stepper& st
   auto stage = [&](double depth) {
     return run_stage(sm, st, depth, opt.procedure.at(g, depth), opt.relax, opt.monitor);
   };
+  double stable = 0.0, failed = -1.0, march_from = 0.0, wall_before = 0.0;
+  using state_type = decltype(sm.model.save());
+  state_type saved;
+  // The last march_back + 1 stable coarse states, oldest first (march only).
+  std::vector<std::pair<double, state_type>> recent;
+  // Where the search stands after its last finished stage: a checkpoint resumes there.
+  enum phase_type : int { coarse, coarse_done, marching, march_done, bisecting, finished };
+  phase_type phase = coarse;
+  const std::uint64_t print =
+      opt.checkpoint.empty() ? 0 : detail::search_fingerprint(sm, opt, typeid(Stepper).name());
   auto finish = [&]() {
-    res.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    res.wall_seconds =
+        wall_before + std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     return res;
   };
-  // The unexcavated slope must stand under its own weight. For horizontal layers the whole
-  // front wedge ahead of the final face starts in place: depth 0 means no layer removed yet.
-  if (!record(run_stage(sm, st, 0.0, cut{-1e300, 1e300}, opt.relax, opt.monitor))) {
-    res.failure = res.history.back().relax;
-    const bool undecided = res.failure.verdict == verdict::undecided;
-    res.found = !undecided;
-    res.reason = undecided ? "the unexcavated slope did not reach equilibrium within the step "
-                             "budget (undecided): raise relax.max_steps or the tolerance"
-                           : "the slope fails under its own weight before any excavation";
-    return finish();
+  auto checkpoint = [&](phase_type p) {
+    phase = p;
+    if (opt.checkpoint.empty()) return;
+    io::byte_writer w;
+    w.put(static_cast<int>(phase));
+    w.put(stable);
+    w.put(failed);
+    w.put(march_from);
+    detail::put_result(w, finish());
+    io::put_state(w, sm.model.save());
+    io::put_state(w, saved);
+    w.put<std::uint64_t>(recent.size());
+    for (const auto& [depth, state] : recent) {
+      w.put(depth);
+      io::put_state(w, state);
+    }
+    io::write_checkpoint(opt.checkpoint, "critical_depth", print, w.bytes());
+  };
+  bool resumed = false;
+  if (!opt.checkpoint.empty())
+    if (const auto payload = io::read_checkpoint(opt.checkpoint, "critical_depth", print)) {
+      io::byte_reader r(*payload, opt.checkpoint);
+      const int p = r.get<int>();
+      if (p < coarse || p > finished) r.corrupt();
+      phase = static_cast<phase_type>(p);
+      stable = r.get<double>();
+      failed = r.get<double>();
+      march_from = r.get<double>();
+      res = detail::get_result(r);
+      wall_before = res.wall_seconds;
+      sm.model.restore(io::get_state<Space, T>(r));
+      saved = io::get_state<Space, T>(r);
+      recent.resize(r.get<std::uint64_t>());
+      for (auto& [depth, state] : recent) {
+        depth = r.get<double>();
+        state = io::get_state<Space, T>(r);
+      }
+      if (!r.done()) r.corrupt();
+      resumed = true;
+    }
+  if (!resumed) {
+    // The unexcavated slope must stand under its own weight. For horizontal layers the whole
+    // front wedge ahead of the final face starts in place: depth 0 means no layer removed yet.
+    if (!record(run_stage(sm, st, 0.0, cut{-1e300, 1e300}, opt.relax, opt.monitor))) {
+      res.failure = res.history.back().relax;
+      const bool undecided = res.failure.verdict == verdict::undecided;
+      res.found = !undecided;
+      res.reason = undecided ? "the unexcavated slope did not reach equilibrium within the step "
+                               "budget (undecided): raise relax.max_steps or the tolerance"
+                             : "the slope fails under its own weight before any excavation";
+      checkpoint(finished);
+      return finish();
+    }
+    saved = sm.model.save();
+    recent = {{0.0, saved}};
+    checkpoint(coarse);
   }
-  double stable = 0.0, failed = -1.0;
-  auto saved = sm.model.save();
+  if (phase == finished) return finish();
   // Coarse stages at most `resolution` apart are already the progressive excavation that the
   // march would retrace: rerunning march_back + 1 of them from a saved state would repeat the
   // same stages to the same verdicts (the stepper is deterministic), so there is no march.
   const bool march_refine =
       opt.refine == critical_depth_options::march && opt.step > opt.resolution + 1e-9;
-  // The last march_back + 1 stable coarse states, oldest first (march only).
-  std::vector<std::pair<double, decltype(saved)>> recent{{0.0, saved}};
   // Stages every `by` from the current (stable) state at depth `stable` until the first that is
-  // not stable (sets `failed`) or the deepest stage; with `keep_recent`, stable states go to
-  // `recent` too.
-  auto advance = [&](double by, bool keep_recent) {
+  // not stable (sets `failed`) or the deepest stage, then the phase is `done`; with
+  // `keep_recent`, stable states go to `recent` too.
+  auto advance = [&](double by, bool keep_recent, phase_type done) {
     failed = -1.0;
     for (double d = std::min(stable + by, top); d <= top + 1e-9; d = std::min(d + by, top)) {
       if (record(stage(d))) {
@@ -195,33 +330,44 @@ critical_depth_result find_critical_depth(slope_model<Space, T>& sm, Stepper& st
       } else {
         failed = d;
         res.failure = res.history.back().relax;
+        checkpoint(done);
         return;
       }
+      checkpoint(d >= top ? done : phase);
       if (d >= top) return;
     }
   };
-  advance(opt.step, march_refine);
-  if (failed < 0) {
-    res.depth = stable;
-    res.failed_depth = stable;
-    res.reason = "no failure up to the deepest stage (" + std::to_string(top) + " m)";
-    return finish();
+  if (phase == coarse) advance(opt.step, march_refine, coarse_done);
+  if (phase == coarse_done) {
+    if (failed < 0) {
+      res.depth = stable;
+      res.failed_depth = stable;
+      res.reason = "no failure up to the deepest stage (" + std::to_string(top) + " m)";
+      checkpoint(finished);
+      return finish();
+    }
+    phase = bisecting;
+    if (march_refine && failed - recent.front().first > opt.resolution + 1e-9) {
+      // From the oldest kept stable state, stages every `resolution` until the first that is
+      // not stable; one that holds where the coarse stage failed (another path) marches on.
+      stable = recent.front().first;
+      sm.model.restore(recent.front().second);
+      saved = recent.front().second;
+      march_from = stable;
+      phase = marching;
+    }
   }
-  if (march_refine && failed - recent.front().first > opt.resolution + 1e-9) {
-    // From the oldest kept stable state, stages every `resolution` until the first that is not
-    // stable; one that holds where the coarse stage failed (another path) marches on.
-    stable = recent.front().first;
-    sm.model.restore(recent.front().second);
-    saved = recent.front().second;
-    const double march_from = stable;
-    advance(opt.resolution, false);
+  if (phase == marching) advance(opt.resolution, false, march_done);
+  if (phase == march_done) {
     if (failed < 0) {
       res.depth = stable;
       res.failed_depth = stable;
       res.reason = "no failure up to the deepest stage (" + std::to_string(top) +
                    " m) when marching from " + std::to_string(march_from) + " m";
+      checkpoint(finished);
       return finish();
     }
+    phase = bisecting;
   }
   while (failed - stable > opt.resolution + 1e-9) {
     sm.model.restore(saved);
@@ -233,6 +379,7 @@ critical_depth_result find_critical_depth(slope_model<Space, T>& sm, Stepper& st
       failed = d;
       res.failure = res.history.back().relax;
     }
+    checkpoint(bisecting);
   }
   sm.model.restore(saved);
   res.found = true;
@@ -242,6 +389,7 @@ critical_depth_result find_critical_depth(slope_model<Space, T>& sm, Stepper& st
                                ? "first stage not shown stable (undecided, counted as failed): "
                                : "first failed stage: ") +
                res.failure.reason;
+  checkpoint(finished);
   return finish();
 }
 
