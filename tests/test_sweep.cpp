@@ -12,6 +12,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <sys/wait.h>
 #include <thread>
 #include <unistd.h>
 
@@ -354,4 +355,52 @@ TEST_CASE("tiny real slopes: the same rows across points, inside on 1 thread and
       run_sweep(spec("inside2.csv", {0.02}), ds, quiet(parallelism::inside_points, 2));
   REQUIRE(inside2.complete);
   CHECK(inside2.rows[0] == across.rows[0]);
+}
+
+TEST_CASE("a sweep CSV held by one process is refused to a second one, which writes nothing") {
+  temp_dir dir("lock");
+  const std::string csv = dir.file("held.csv");
+  std::atomic<int> calls{0};
+  cheap_problem inner{&calls};
+  std::string in_process, other_process;
+  int child_status = -1;
+  // While the first sweep computes its first point, a second sweep on the same CSV is started
+  // in this process and in a forked one: both are refused at once.
+  auto holder = [&](const point& p, const point_context& c) {
+    if (calls == 0) {
+      try {
+        run_sweep(cheap_spec(csv), inner, quiet());
+      } catch (const io::io_error& e) {
+        in_process = e.what();
+      }
+      const pid_t pid = ::fork();
+      if (pid == 0) {
+        int code = 1;
+        try {
+          run_sweep(cheap_spec(csv), inner, quiet());
+        } catch (const io::io_error& e) {
+          code = std::string(e.what()).find("is in use by another process") != std::string::npos
+                     ? 0
+                     : 2;
+        } catch (...) {
+          code = 3;
+        }
+        ::_exit(code);
+      }
+      int status = 0;
+      ::waitpid(pid, &status, 0);
+      child_status = WIFEXITED(status) ? WEXITSTATUS(status) : 100;
+    }
+    return inner(p, c);
+  };
+  const auto r = run_sweep(cheap_spec(csv), holder, quiet());
+  CHECK(r.complete);
+  CHECK(calls == 12); // the refused sweeps computed nothing
+  CHECK_THAT(in_process, Contains("the sweep CSV '" + csv + "' is in use by another process (pid " +
+                                  std::to_string(::getpid()) + ")"));
+  CHECK_THAT(in_process, Contains("holds the lock '" + csv + ".lock'"));
+  CHECK(child_status == 0);
+  CHECK(lines(read(csv)) == 13); // header + 12 rows: nothing interleaved
+  // Released when the sweep returns: a rerun takes the lock and finds every point done.
+  CHECK(run_sweep(cheap_spec(csv), inner, quiet()).computed == 0);
 }

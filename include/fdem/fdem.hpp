@@ -18,6 +18,8 @@
 #include "fdem/integrate/observers.hpp"
 #include "fdem/integrate/relax.hpp"
 #include "fdem/io/atomic_file.hpp"
+#include "fdem/io/checkpoint_file.hpp"
+#include "fdem/io/file_lock.hpp"
 #include "fdem/law/contact_law.hpp"
 #include "fdem/law/point_state.hpp"
 #include "fdem/lem/plane_failure.hpp"

@@ -8,6 +8,7 @@
 
 #include "fdem/detail/require.hpp"
 #include "fdem/io/atomic_file.hpp"
+#include "fdem/io/file_lock.hpp"
 #include "fdem/parallel/openmp.hpp"
 #include "fdem/sweep/point.hpp"
 #include "fdem/sweep/progress.hpp"
@@ -220,6 +221,8 @@ inline sweep_result run_sweep(const sweep_spec& spec, const problem& f,
   const std::string header = format_header(res.columns);
   const std::string& path = spec.csv_path;
   io::make_directories(detail::parent_directory(path));
+  // One process per CSV: a second sweep on the same file is refused, not interleaved.
+  const io::file_lock lock(path + ".lock", "the sweep CSV '" + path + "'");
 
   // Resume: decide whether the file belongs to this sweep, then match its rows to points.
   const std::string sig_path = path + ".signature";
