@@ -3,6 +3,8 @@
 #   bash scripts/install_deps.sh          # g++ cmake ninja-build pkg-config libeigen3-dev catch2
 #                                         # libbenchmark-dev gnuplot-nox
 #   bash scripts/install_deps.sh --tsan   # also clang and libomp-dev (for the tsan preset)
+#   bash scripts/install_deps.sh --fuzz   # also clang and libclang-rt-14-dev (libFuzzer, for
+#                                         # scripts/fuzz_scene.sh)
 # Runs apt-get update only when something is missing. Works as root, or through sudo if present.
 set -euo pipefail
 
@@ -10,8 +12,9 @@ packages=(g++ cmake ninja-build pkg-config libeigen3-dev catch2 libbenchmark-dev
 for arg in "$@"; do
   case "$arg" in
     --tsan) packages+=(clang libomp-dev) ;;
+    --fuzz) packages+=(clang libclang-rt-14-dev) ;;
     -h | --help)
-      sed -n '2,7p' "$0"
+      sed -n '2,9p' "$0"
       exit 0
       ;;
     *)
