@@ -197,6 +197,12 @@ template <class Space> void check_scene(const fuzz::scene& sc, tally& t) {
   for (const auto& v : sc.domain.section)
     far = std::max(far, v.cwiseAbs().maxCoeff());
   const double geo_tol = 4e-9 * cell_size + 64 * 2.2e-16 * far;
+  // Vertices stored at absolute coordinates carry that rounding (64 epsilons of `far`); a measure
+  // computed from them moves by it times surface / measure, at most D / (the finest spacing).
+  double finest = 1e300;
+  for (int k : cut)
+    finest = std::min(finest, sc.sets[static_cast<std::size_t>(k)].spacing);
+  const double far_rel = 64 * 2.2e-16 * far * D / finest;
 
   // --- blocks: convex, positive mass, positive-definite inertia, tags on their planes
   double sum = 0.0, surface = 0.0;
@@ -245,7 +251,7 @@ template <class Space> void check_scene(const fuzz::scene& sc, tally& t) {
     if constexpr (D == 3) REQUIRE(closure.norm() <= 1e-9 * surface + geo_tol * cell_size);
     if (!sc.options.clip) {
       INFO("a whole cell " << p.measure << " against " << cell);
-      REQUIRE(std::abs(p.measure - cell) <= 1e-9 * cell);
+      REQUIRE(std::abs(p.measure - cell) <= (1e-9 + far_rel) * cell);
     } else {
       REQUIRE(p.measure >= sc.options.min_fraction * cell * (1 - 1e-12));
     }
@@ -257,12 +263,12 @@ template <class Space> void check_scene(const fuzz::scene& sc, tally& t) {
     // Clipping moves each vertex by at most the merge tolerance (each block's measure by at most
     // that times its surface) and drops slivers thinner than it (inside a band of that width
     // along the domain's boundary, bounded by 2 domain_measure / cell_size of surface per cell
-    // size); plus round-off of 1e-12 of the sum.
+    // size); plus round-off of 1e-12 of the sum and the far-from-origin rounding.
     INFO("sum of block measures " << sum << " against the domain's " << domain_measure << "; bound "
-                                  << tube + 1e-12 * domain_measure);
-    REQUIRE(std::abs(sum - domain_measure) <= tube + 1e-12 * domain_measure);
+                                  << tube + (1e-12 + far_rel) * domain_measure);
+    REQUIRE(std::abs(sum - domain_measure) <= tube + (1e-12 + far_rel) * domain_measure);
   } else if (sc.options.clip) {
-    REQUIRE(sum <= domain_measure + tube + 1e-12 * domain_measure);
+    REQUIRE(sum <= domain_measure + tube + (1e-12 + far_rel) * domain_measure);
   } else {
     // Whole cells kept by centroid differ from the domain only within a cell diameter of its
     // boundary: at most that band's measure (a tube of radius r around the boundary).

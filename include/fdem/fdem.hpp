@@ -20,6 +20,8 @@
 #include "fdem/io/atomic_file.hpp"
 #include "fdem/io/checkpoint_file.hpp"
 #include "fdem/io/file_lock.hpp"
+#include "fdem/io/vtk.hpp"
+#include "fdem/io/vtk_xml.hpp"
 #include "fdem/law/contact_law.hpp"
 #include "fdem/law/point_state.hpp"
 #include "fdem/lem/plane_failure.hpp"

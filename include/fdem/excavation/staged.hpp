@@ -4,8 +4,10 @@
 #pragma once
 
 #include "fdem/excavation/procedure.hpp"
+#include "fdem/excavation/scene_plan.hpp"
 #include "fdem/integrate/relax.hpp"
 #include "fdem/io/checkpoint_file.hpp"
+#include "fdem/scene/build.hpp"
 #include "fdem/scene/slope.hpp"
 
 #include <chrono>
@@ -13,6 +15,7 @@
 #include <cstdint>
 #include <cstring>
 #include <string>
+#include <type_traits>
 #include <typeinfo>
 #include <utility>
 #include <vector>
@@ -27,18 +30,30 @@ struct stage_record {
   double monitor_displacement = 0; ///< total displacement of the monitored block [m], if any
 };
 
-/// Removes the active blocks whose centroid lies in `region`; returns how many.
-template <class Space, class T> int excavate(slope_model<Space, T>& sm, const cut& region) {
-  // A NaN bound would make contains() false everywhere: a stage that silently removes nothing.
-  detail::require(!std::isnan(region.y_face), "cut y_face [m]", region.y_face, "must not be NaN");
-  detail::require(!std::isnan(region.z_floor), "cut z_floor [m]", region.z_floor,
-                  "must not be NaN");
+namespace detail {
+template <class SM, class Region> int remove_in(SM& sm, const Region& region) {
   std::vector<int> out;
   for (int b = 0; b < sm.model.num_blocks(); ++b)
     if (sm.model.is_active(b) && region.contains(sm.section_centroid[static_cast<std::size_t>(b)]))
       out.push_back(b);
   if (!out.empty()) sm.model.remove(out);
   return static_cast<int>(out.size());
+}
+} // namespace detail
+
+/// Removes the active blocks whose centroid lies in `region`; returns how many. `SM` is a
+/// slope_model or a scene_model (its `model` and `section_centroid`).
+template <class SM> int excavate(SM& sm, const cut& region) {
+  // A NaN bound would make contains() false everywhere: a stage that silently removes nothing.
+  detail::require(!std::isnan(region.y_face), "cut y_face [m]", region.y_face, "must not be NaN");
+  detail::require(!std::isnan(region.z_floor), "cut z_floor [m]", region.z_floor,
+                  "must not be NaN");
+  return detail::remove_in(sm, region);
+}
+template <class SM> int excavate(SM& sm, const stage_region& region) {
+  detail::require(!std::isnan(region.box.y_face) && !std::isnan(region.box.z_floor),
+                  "stage region cut bounds [m]", region.box.y_face, "must not be NaN");
+  return detail::remove_in(sm, region);
 }
 
 /// Relaxation defaults for slope stages: the failure distance is 10 % of the smallest spacing
@@ -48,10 +63,15 @@ inline relax_options slope_relax_defaults(const slope_scene& s, relax_options op
     opt.failure_distance = 0.1 * std::min({s.spacing[0], s.spacing[1], s.spacing[2]});
   return opt;
 }
+/// The same for a general scene: a tenth of its smallest spacing.
+inline relax_options slope_relax_defaults(const scene& s, relax_options opt = {}) {
+  if (opt.failure_distance == 0.0) opt.failure_distance = 0.1 * min_spacing(s);
+  return opt;
+}
 
-/// One stage: excavate `region`, start the stage, relax.
-template <class Space, class T, class Stepper>
-stage_record run_stage(slope_model<Space, T>& sm, Stepper& st, double depth, const cut& region,
+/// One stage: excavate `region` (a cut or a stage_region), start the stage, relax.
+template <class SM, class Stepper, class Region>
+stage_record run_stage(SM& sm, Stepper& st, double depth, const Region& region,
                        const relax_options& opt, int monitor = -1) {
   detail::require(monitor >= -1 && monitor < sm.model.num_blocks(), "stage monitor block", monitor,
                   "must be -1 (none) or a block index of the model");
@@ -66,10 +86,10 @@ stage_record run_stage(slope_model<Space, T>& sm, Stepper& st, double depth, con
 
 /// Runs a plan stage by stage (after relaxing the unexcavated slope under gravity, recorded as
 /// depth 0); stops after the first stage that is not stable when `stop_at_failure`.
-template <class Space, class T, class Stepper>
-std::vector<stage_record> run_plan(slope_model<Space, T>& sm, Stepper& st,
-                                   const excavation_plan& plan, const relax_options& opt = {},
-                                   int monitor = -1, bool stop_at_failure = true) {
+template <class SM, class Stepper, class Plan>
+std::vector<stage_record> run_plan(SM& sm, Stepper& st, const Plan& plan,
+                                   const relax_options& opt = {}, int monitor = -1,
+                                   bool stop_at_failure = true) {
   std::vector<stage_record> out;
   out.push_back(run_stage(sm, st, 0.0, cut{-1e300, 1e300}, opt, monitor));
   if (out.back().relax.verdict != verdict::stable && stop_at_failure) return out;
@@ -131,18 +151,43 @@ struct critical_depth_result {
 };
 
 namespace detail {
+/// The deepest stage and the region of a stage: from the options' procedure on a slope model,
+/// from the scene's excavation on a scene model (critical_depth_options::procedure unused).
+template <class Space, class T>
+double deepest_stage(const slope_model<Space, T>& sm, const critical_depth_options& opt) {
+  return opt.procedure.max_depth(sm.scene.geometry);
+}
+template <class Space, class T>
+cut stage_region_at(const slope_model<Space, T>& sm, const critical_depth_options& opt,
+                    double depth) {
+  return opt.procedure.at(sm.scene.geometry, depth);
+}
+template <class Space, class T>
+double deepest_stage(const scene_model<Space, T>& sm, const critical_depth_options&) {
+  return excavation_max_depth(sm.scene);
+}
+template <class Space, class T>
+stage_region stage_region_at(const scene_model<Space, T>& sm, const critical_depth_options&,
+                             double depth) {
+  return excavation_region(sm.scene, depth);
+}
 
 /// A critical-depth search's identity for its checkpoint: the model (io::fingerprint, state
-/// included), the slope geometry the procedure cuts, every search and relaxation setting except
-/// the checkpoint path, and the stepper type.
-template <class Space, class T>
-std::uint64_t search_fingerprint(const slope_model<Space, T>& sm, const critical_depth_options& o,
+/// included), what the excavation removes (the blocks in the region at 65 depths from 0 to the
+/// deepest stage), every search and relaxation setting except the checkpoint path, and the
+/// stepper type.
+template <class SM>
+std::uint64_t search_fingerprint(const SM& sm, const critical_depth_options& o,
                                  const char* stepper_type) {
   std::uint64_t h = io::fingerprint(sm.model);
   auto mix = [&h](const auto& v) { h = io::fnv1a(&v, sizeof(v), h); };
-  const auto& g = sm.scene.geometry;
-  for (double v : {g.alpha, g.width, g.slope_run, g.base, g.length_x})
-    mix(v);
+  const double deepest = deepest_stage(sm, o);
+  mix(deepest);
+  for (int k = 0; k <= 64; ++k) {
+    const auto region = stage_region_at(sm, o, deepest * k / 64.0);
+    for (std::size_t b = 0; b < sm.section_centroid.size(); ++b)
+      if (region.contains(sm.section_centroid[b])) mix(b);
+  }
   mix(o.procedure.kind);
   for (double v : {o.procedure.final_depth, o.step, o.resolution, o.max_depth})
     mix(v);
@@ -206,17 +251,16 @@ inline critical_depth_result get_result(io::byte_reader& r) {
 /// [last stable, first failed] until it is no wider than the resolution: by bisection, each
 /// trial restarting from the last stable state, or by marching (critical_depth_options::refine).
 /// A stage that removes no block is stable by construction.
-template <class Space, class T, class Stepper>
-critical_depth_result find_critical_depth(slope_model<Space, T>& sm, Stepper& st,
+template <class SM, class Stepper>
+critical_depth_result find_critical_depth(SM& sm, Stepper& st,
                                           const critical_depth_options& opt = {}) {
   opt.validate();
   const auto t0 = std::chrono::steady_clock::now();
-  const auto& g = sm.scene.geometry;
-  const double top = opt.max_depth > 0 ? std::min(opt.max_depth, opt.procedure.max_depth(g))
-                                       : opt.procedure.max_depth(g);
+  const double deepest = detail::deepest_stage(sm, opt);
+  const double top = opt.max_depth > 0 ? std::min(opt.max_depth, deepest) : deepest;
   // A procedure that cannot reach its own deepest stage (say a horizontal-layer final depth of
   // 0 or beyond the slope) is refused now, not after the depth-0 relaxation has run.
-  opt.procedure.at(g, top);
+  detail::stage_region_at(sm, opt, top);
   detail::require(top / opt.step <= max_excavation_stages, "critical depth step [m]", opt.step,
                   "gives more than 1e5 coarse stages (max_excavation_stages)");
   detail::require(opt.refine != critical_depth_options::march ||
@@ -233,10 +277,13 @@ critical_depth_result find_critical_depth(slope_model<Space, T>& sm, Stepper& st
     return res.history.back().relax.verdict == verdict::stable;
   };
   auto stage = [&](double depth) {
-    return run_stage(sm, st, depth, opt.procedure.at(g, depth), opt.relax, opt.monitor);
+    return run_stage(sm, st, depth, detail::stage_region_at(sm, opt, depth), opt.relax,
+                     opt.monitor);
   };
   double stable = 0.0, failed = -1.0, march_from = 0.0, wall_before = 0.0;
   using state_type = decltype(sm.model.save());
+  using space_type = typename std::decay_t<decltype(sm.model)>::space;
+  using scalar_type = typename std::decay_t<decltype(sm.model)>::scalar;
   state_type saved;
   // The last march_back + 1 stable coarse states, oldest first (march only).
   std::vector<std::pair<double, state_type>> recent;
@@ -280,12 +327,12 @@ critical_depth_result find_critical_depth(slope_model<Space, T>& sm, Stepper& st
       march_from = r.get<double>();
       res = detail::get_result(r);
       wall_before = res.wall_seconds;
-      sm.model.restore(io::get_state<Space, T>(r));
-      saved = io::get_state<Space, T>(r);
+      sm.model.restore(io::get_state<space_type, scalar_type>(r));
+      saved = io::get_state<space_type, scalar_type>(r);
       recent.resize(r.get<std::uint64_t>());
       for (auto& [depth, state] : recent) {
         depth = r.get<double>();
-        state = io::get_state<Space, T>(r);
+        state = io::get_state<space_type, scalar_type>(r);
       }
       if (!r.done()) r.corrupt();
       resumed = true;
