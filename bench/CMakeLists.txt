@@ -21,4 +21,5 @@ fdem_add_benchmark(bench_contacts bench_contacts.cpp)
 fdem_add_benchmark(bench_triad bench_triad.cpp)
 fdem_add_benchmark(bench_setup bench_setup.cpp)
 fdem_add_benchmark(bench_effects bench_effects.cpp)
+fdem_add_benchmark(load_soak load_soak.cpp) # scripts/load_soak.sh: memory and a 10-minute soak
 # ---- end of benchmark executables --------------------------------------------------------------
