@@ -79,7 +79,8 @@ locked() {
 }
 
 # The test executables, from tests/CMakeLists.txt's fdem_add_test(<name> ...) lines.
-mapfile -t executables < <(sed -n 's/^fdem_add_test(\([A-Za-z0-9_]*\) .*/\1/p' tests/CMakeLists.txt)
+# (indented ones too: those inside an if(), such as the scene-file tests that need toml++).
+mapfile -t executables < <(sed -n 's/^[[:space:]]*fdem_add_test(\([A-Za-z0-9_]*\) .*/\1/p' tests/CMakeLists.txt)
 if [[ -n "$only" ]]; then
   mapfile -t executables < <(printf '%s\n' "${executables[@]}" | grep -E -- "$only" || true)
 fi

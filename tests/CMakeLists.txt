@@ -59,6 +59,8 @@ fdem_add_test(test_tilt test_tilt.cpp)
 if(tomlplusplus_FOUND)
   fdem_add_test(test_scene_file test_scene_file.cpp)
   target_link_libraries(test_scene_file PRIVATE tomlplusplus::tomlplusplus)
+  fdem_add_test(test_fuzz_regressions test_fuzz_regressions.cpp)
+  target_link_libraries(test_fuzz_regressions PRIVATE tomlplusplus::tomlplusplus)
 endif()
 # ---- end of test executables -------------------------------------------------------------------
 

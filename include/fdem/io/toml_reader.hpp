@@ -372,8 +372,88 @@ private:
   std::set<std::string, std::less<>> known_;
 };
 
+namespace detail {
+
+/// Refuses a table header whose first character cannot start a key ("[@]", "[=]", "[.a]",
+/// "[\x01]"): toml++ 3.3 asserts that it can (TOML_ASSERT_ASSUME in parse_key), which is
+/// undefined behaviour in a release build. Table headers are the lines that open with '[' outside
+/// any string, comment, array or inline table; the rest of the syntax is toml++'s to check.
+inline void check_table_headers(std::string_view text, const std::string& source_name) {
+  const std::size_t n = text.size();
+  long line = 1;
+  std::size_t line_start = 0;
+  int depth = 0; // open '[' / '{' of values
+  bool at_line_start = true, header = false;
+  auto bare = [](char c) {
+    return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_' ||
+           c == '-' || static_cast<unsigned char>(c) >= 0x80; // non-ASCII: toml++ refuses it itself
+  };
+  for (std::size_t i = 0; i < n; ++i) {
+    const char c = text[i];
+    if (c == '\n') {
+      ++line;
+      line_start = i + 1;
+      at_line_start = true;
+      header = false;
+      continue;
+    }
+    if (c == ' ' || c == '\t' || c == '\r') continue;
+    if (c == '#') { // a comment runs to the end of the line
+      while (i + 1 < n && text[i + 1] != '\n')
+        ++i;
+      continue;
+    }
+    if (c == '"' || c == '\'') { // a string: skip it (multi-line ones count their lines)
+      const bool triple = i + 2 < n && text[i + 1] == c && text[i + 2] == c;
+      std::size_t j = i + (triple ? 3 : 1);
+      while (j < n) {
+        if (c == '"' && text[j] == '\\') {
+          j += 2;
+          continue;
+        }
+        if (text[j] == '\n') {
+          if (!triple) break; // an unterminated string: toml++ says so
+          ++line;
+          line_start = j + 1;
+        }
+        if (text[j] == c && (!triple || (j + 2 < n && text[j + 1] == c && text[j + 2] == c))) {
+          j += triple ? 2 : 0;
+          break;
+        }
+        ++j;
+      }
+      i = std::min(j, n - 1);
+      if (j < n && text[j] == '\n') --i; // leave the newline to the loop
+      at_line_start = false;
+      continue;
+    }
+    if (at_line_start && depth == 0 && c == '[') {
+      std::size_t j = i + 1;
+      if (j < n && text[j] == '[') ++j;
+      while (j < n && (text[j] == ' ' || text[j] == '\t'))
+        ++j;
+      if (j >= n || !(bare(text[j]) || text[j] == '"' || text[j] == '\'')) {
+        const long column = static_cast<long>(j - line_start) + 1;
+        throw scene_file_error(source_name + ":" + std::to_string(line) + ":" +
+                                   std::to_string(column) +
+                                   ": TOML syntax error: a table header needs a key after '[' "
+                                   "(bare: A-Z a-z 0-9 _ -, or a quoted string)",
+                               "", line, column);
+      }
+      header = true;
+    }
+    at_line_start = false;
+    if (header) continue; // a header's brackets are not a value's
+    if (c == '[' || c == '{') ++depth;
+    if ((c == ']' || c == '}') && depth > 0) --depth;
+  }
+}
+
+} // namespace detail
+
 /// Parses TOML text; a syntax error becomes a scene_file_error with its line and column.
 inline toml::table parse_toml(std::string_view text, const std::string& source_name) {
+  detail::check_table_headers(text, source_name);
   try {
     return toml::parse(text, source_name);
   } catch (const toml::parse_error& e) {
