@@ -251,4 +251,80 @@ inline scene random_scene(std::uint64_t seed, double max_blocks_2d = 400,
   return sc;
 }
 
+/// A random general scene (the cutter of fdem/rockmass/cut.hpp, through build.hpp): 1-6 sets
+/// (in-plane ones for plane strain), non-convex sections, non-persistent sets with regular or
+/// random traces, near-parallel pairs; spacings capped so the model has at most `max_blocks`.
+/// `sc.sets` holds the sets as joint sets (for the tag checks), `general` the scene itself.
+inline scene random_general_scene(std::uint64_t seed, fdem::scene& general,
+                                  double max_blocks_2d = 400, double max_blocks_3d = 120) {
+  rng r(seed ^ 0x5eed5eed5eedull);
+  scene sc;
+  sc.seed = seed;
+  sc.three_d = r.chance(0.4);
+  sc.options.clip = r.chance(0.7);
+  sc.options.min_fraction = r.chance(0.5) ? 0.0 : r.uniform(0.0, 0.2);
+  const double size = r.log_uniform(0.5, 100.0);
+  sc.domain.section = random_section(r, size, !sc.options.clip ? false : r.chance(0.3), sc.notes);
+  sc.domain.length_x = sc.three_d ? size * r.uniform(0.2, 1.0) : 1.0;
+  const bool in_yz = !sc.three_d;
+  const int count = r.integer(1, sc.three_d ? 4 : 4);
+  const double measure = sc.domain.area() * sc.domain.length_x;
+  const double budget = sc.three_d ? max_blocks_3d : max_blocks_2d;
+  const auto corners = fdem::detail::domain_corners(sc.domain);
+  general = fdem::scene{};
+  general.name = "fuzz";
+  general.section = sc.domain.section;
+  general.length_x = sc.domain.length_x;
+  general.clip = sc.options.clip;
+  general.min_fraction = sc.options.min_fraction;
+  general.dimension =
+      sc.three_d ? fdem::dimension_choice::three_d : fdem::dimension_choice::plane_strain;
+  std::vector<Eigen::Vector3d> normals;
+  for (int k = 0; k < count; ++k) {
+    Eigen::Vector3d n = random_direction(r, in_yz);
+    if (k > 0 && r.chance(0.3)) {
+      const double angle = fdem::deg(r.log_uniform(0.5, 5.0));
+      n = turned(normals[static_cast<std::size_t>(r.integer(0, k - 1))], angle, r, in_yz);
+      sc.notes += "near-parallel pair at " + std::to_string(angle * 180 / pi) + " deg; ";
+    }
+    normals.push_back(n);
+  }
+  // Each set's spacing keeps the planes it alone puts in the domain, times the others', near the
+  // budget: spacing >= size * count / budget^(1/dim) roughly.
+  const double floor_spacing = size * std::pow(static_cast<double>(count), 0.5) /
+                               std::pow(budget, sc.three_d ? 1.0 / 3 : 0.5);
+  for (int k = 0; k < count; ++k) {
+    fdem::scene_joint_set j;
+    fdem::joint_set tmp;
+    set_normal(tmp, normals[static_cast<std::size_t>(k)]);
+    j.name = "set " + std::to_string(k);
+    j.dip = tmp.dip;
+    j.dip_direction = tmp.dip_direction;
+    j.spacing = std::max(size * r.log_uniform(1.0 / 50, 1.0), floor_spacing * r.uniform(1.0, 2.0));
+    if (r.chance(0.35)) {
+      j.offset = tmp.normal().dot(
+          corners[static_cast<std::size_t>(r.integer(0, static_cast<int>(corners.size()) - 1))]);
+      sc.notes += j.name + " through a domain vertex; ";
+    } else {
+      j.offset = r.uniform(0, j.spacing);
+    }
+    if (r.chance(0.4)) {
+      j.persistence.fraction = r.uniform(0.3, 0.95);
+      j.persistence.trace_length = size * r.log_uniform(0.05, 0.5);
+      j.persistence.layout =
+          r.chance(0.5) ? fdem::persistence_spec::regular : fdem::persistence_spec::random;
+      j.persistence.seed = r.next();
+      sc.notes += j.name + " persistence " + std::to_string(j.persistence.fraction) + "; ";
+    }
+    general.sets.push_back(j);
+    tmp.spacing = j.spacing;
+    tmp.offset = j.offset;
+    tmp.name = j.name;
+    sc.sets.push_back(tmp);
+  }
+  (void)measure;
+  sc.notes += "general cutter; ";
+  return sc;
+}
+
 } // namespace fuzz

@@ -104,6 +104,16 @@ domain_planes(const fdem::prism_domain& d) {
   return out;
 }
 
+/// The domain's bounding box as a domain.
+fdem::prism_domain bounding_box(const fdem::prism_domain& d) {
+  vec2 lo = d.section[0], hi = d.section[0];
+  for (const auto& v : d.section) {
+    lo = lo.cwiseMin(v);
+    hi = hi.cwiseMax(v);
+  }
+  return {fdem::rectangle(lo.x(), lo.y(), hi.x(), hi.y()), d.length_x};
+}
+
 /// Whether every vertex of face `f` lies on the plane `pl` (normal, point) within `tol`.
 template <class Plane, class Face> bool on_plane(const Plane& pl, const Face& f, double tol) {
   const auto pts = f.points();
@@ -162,11 +172,16 @@ struct tally {
   long cases = 0, blocks = 0, contacts = 0, steps = 0, empty = 0;
 };
 
-/// Every invariant on one scene (Catch2 assertions).
-template <class Space> void check_scene(const fuzz::scene& sc, tally& t) {
+/// Every invariant on the blocks `rm` of one scene (Catch2 assertions). `general`: blocks of
+/// the general cutter, whose faces tagged `sc.sets.size()` (rock bridges and the chords that
+/// split a non-convex section) lie on no set's plane, whose blocks need not be whole cells, and
+/// whose block pairs may meet on a plane in several patches (joint traces and rock bridges).
+template <class Space>
+void check_blocks(const fuzz::scene& sc, const fdem::rock_mass<Space>& rm,
+                  const std::vector<fdem::joint_material>& materials, bool general, tally& t) {
   constexpr int D = Space::dim;
   using vec = Eigen::Matrix<double, D, 1>;
-  const auto rm = generate(sc, Space{});
+  const int intact_tag = general ? static_cast<int>(sc.sets.size()) : -2;
   ++t.cases;
   // Whole cells whose centroids all miss a thin domain, or clipped pieces all below
   // min_fraction of a cell (long needle cells of a near-parallel pair): nothing to check.
@@ -176,9 +191,9 @@ template <class Space> void check_scene(const fuzz::scene& sc, tally& t) {
     return;
   }
   const auto cut = cutting_sets<Space>(sc);
-  REQUIRE(static_cast<int>(cut.size()) == D);
+  REQUIRE((general || static_cast<int>(cut.size()) == D));
   double det = 1.0, cell = 1.0;
-  {
+  if (!general) {
     Eigen::Matrix<double, D, D> m;
     for (int k = 0; k < D; ++k) {
       m.row(k) =
@@ -189,6 +204,10 @@ template <class Space> void check_scene(const fuzz::scene& sc, tally& t) {
     det = std::abs(m.determinant());
     cell /= det;
   }
+  double finest = 1e300;
+  for (int k : cut)
+    finest = std::min(finest, sc.sets[static_cast<std::size_t>(k)].spacing);
+  if (general) cell = std::pow(finest, D);
   const double cell_size = std::pow(cell, 1.0 / D);
   const double domain_measure = sc.domain.area() * (D == 3 ? sc.domain.length_x : 1.0);
   // The generator merges points within 1e-9 of a cell's size; 4x that covers a vertex kept just
@@ -196,12 +215,11 @@ template <class Space> void check_scene(const fuzz::scene& sc, tally& t) {
   double far = sc.domain.length_x;
   for (const auto& v : sc.domain.section)
     far = std::max(far, v.cwiseAbs().maxCoeff());
-  const double geo_tol = 4e-9 * cell_size + 64 * 2.2e-16 * far;
+  // (The general cutter merges within 1e-9 of the domain's extent, at least 1e-9 m.)
+  const double merge = general ? 1e-9 * std::max(far, 1.0) : 1e-9 * cell_size;
+  const double geo_tol = 4 * merge + 64 * 2.2e-16 * far;
   // Vertices stored at absolute coordinates carry that rounding (64 epsilons of `far`); a measure
   // computed from them moves by it times surface / measure, at most D / (the finest spacing).
-  double finest = 1e300;
-  for (int k : cut)
-    finest = std::min(finest, sc.sets[static_cast<std::size_t>(k)].spacing);
   const double far_rel = 64 * 2.2e-16 * far * D / finest;
 
   // --- blocks: convex, positive mass, positive-definite inertia, tags on their planes
@@ -229,7 +247,8 @@ template <class Space> void check_scene(const fuzz::scene& sc, tally& t) {
         INFO("vertex " << v.transpose() << " beyond face plane by " << f.distance(v));
         REQUIRE(f.distance(v) <= geo_tol);
       }
-      if (f.tag >= 0) { // a joint face lies on a plane of its set
+      if (f.tag == intact_tag) { // a rock bridge or a construction chord: any plane
+      } else if (f.tag >= 0) {   // a joint face lies on a plane of its set
         INFO("face tag " << f.tag);
         REQUIRE(f.tag < static_cast<int>(sc.sets.size()));
         const auto& s = sc.sets[static_cast<std::size_t>(f.tag)];
@@ -239,9 +258,11 @@ template <class Space> void check_scene(const fuzz::scene& sc, tally& t) {
           const double k = (n.dot(v) - s.offset) / s.spacing;
           REQUIRE(std::abs(k - std::round(k)) * s.spacing <= geo_tol);
         }
-      } else { // a boundary face lies on the domain's boundary
-        REQUIRE(sc.options.clip);
-        const auto planes = domain_planes<Space>(sc.domain);
+      } else { // a boundary face lies on the domain's boundary (the general cutter's whole
+               // cells: on its bounding box)
+        REQUIRE((sc.options.clip || general));
+        const auto planes =
+            domain_planes<Space>(sc.options.clip ? sc.domain : bounding_box(sc.domain));
         REQUIRE(std::any_of(planes.begin(), planes.end(), [&](const auto& pl) {
           return pl.first.dot(f.normal) > 1 - 1e-9 && on_plane(pl, f, geo_tol);
         }));
@@ -249,7 +270,8 @@ template <class Space> void check_scene(const fuzz::scene& sc, tally& t) {
     }
     INFO("faces do not close: sum of area vectors " << closure.transpose());
     if constexpr (D == 3) REQUIRE(closure.norm() <= 1e-9 * surface + geo_tol * cell_size);
-    if (!sc.options.clip) {
+    if (general) {
+    } else if (!sc.options.clip) {
       INFO("a whole cell " << p.measure << " against " << cell);
       REQUIRE(std::abs(p.measure - cell) <= (1e-9 + far_rel) * cell);
     } else {
@@ -258,7 +280,8 @@ template <class Space> void check_scene(const fuzz::scene& sc, tally& t) {
   }
 
   // --- volumes sum to the domain's
-  const double tube = geo_tol * (surface + 2 * domain_measure / cell_size);
+  const double tube =
+      geo_tol * (surface + 2 * domain_measure / cell_size) + (general ? 16 * merge * surface : 0);
   if (sc.options.clip && sc.options.min_fraction == 0.0) {
     // Clipping moves each vertex by at most the merge tolerance (each block's measure by at most
     // that times its surface) and drops slivers thinner than it (inside a band of that width
@@ -308,21 +331,28 @@ template <class Space> void check_scene(const fuzz::scene& sc, tally& t) {
     centroid[b] = fdem::properties(rm.blocks[b]).centroid;
   }
   std::map<std::pair<int, std::size_t>, double> covered; // (block, face) -> contact area
+  // The face of block b along n that holds the point `on` (coplanar faces: the one holding it).
   auto face_of = [&](int b, const vec& n, const vec& on) {
     const auto& fs = faces[static_cast<std::size_t>(b)];
     for (std::size_t f = 0; f < fs.size(); ++f)
-      if (fs[f].normal.dot(n) > 1 - 1e-9 && std::abs(fs[f].distance(on)) <= tol)
-        return static_cast<long>(f);
+      if (fs[f].normal.dot(n) > 1 - 1e-9 && fs[f].contains(on, tol)) return static_cast<long>(f);
     return -1L;
   };
+  std::vector<std::pair<long, long>> pair_faces; // faces of the previous patches of this pair
   for (std::size_t c = 0; c < patches.size(); ++c) {
     const auto& p = patches[c];
     INFO("contact " << c << " between blocks " << p.a << " and " << p.b);
     REQUIRE(p.a >= 0);
     REQUIRE(p.a < p.b); // two different blocks, each pair in one order
     REQUIRE(p.b < static_cast<int>(rm.blocks.size()));
-    if (c > 0) // listed once: detection sorts by pair, a convex pair meets in at most one plane
+    // Listed once: detection sorts by pair, and a convex pair meets in one plane (in one patch
+    // per pair of coplanar faces for the general cutter).
+    const bool same_pair =
+        c > 0 && std::make_pair(patches[c - 1].a, patches[c - 1].b) == std::make_pair(p.a, p.b);
+    if (c > 0 && !same_pair)
       REQUIRE(std::make_pair(patches[c - 1].a, patches[c - 1].b) < std::make_pair(p.a, p.b));
+    if (!general) REQUIRE_FALSE(same_pair);
+    if (!same_pair) pair_faces.clear();
     REQUIRE(std::abs(p.normal.norm() - 1) <= 1e-12);
     REQUIRE(p.normal.dot(centroid[static_cast<std::size_t>(p.b)] -
                          centroid[static_cast<std::size_t>(p.a)]) > 0);
@@ -331,6 +361,9 @@ template <class Space> void check_scene(const fuzz::scene& sc, tally& t) {
     const long fa = face_of(p.a, p.normal, p.centroid), fb = face_of(p.b, -p.normal, p.centroid);
     REQUIRE(fa >= 0);
     REQUIRE(fb >= 0);
+    REQUIRE(std::find(pair_faces.begin(), pair_faces.end(), std::make_pair(fa, fb)) ==
+            pair_faces.end());
+    pair_faces.emplace_back(fa, fb);
     const auto& face_a = faces[static_cast<std::size_t>(p.a)][static_cast<std::size_t>(fa)];
     const auto& face_b = faces[static_cast<std::size_t>(p.b)][static_cast<std::size_t>(fb)];
     for (const auto& v : face_b.points())
@@ -373,7 +406,7 @@ template <class Space> void check_scene(const fuzz::scene& sc, tally& t) {
   t.contacts += static_cast<long>(patches.size());
 
   // --- the model: the same contacts, lump points inside the patch, areas summing to it
-  fdem::model<Space> m(rm, 2650.0);
+  fdem::model<Space> m(rm.blocks, materials, 2650.0);
   REQUIRE(m.num_contacts() == static_cast<int>(patches.size()));
   for (int c = 0; c < m.num_contacts(); ++c) {
     const auto& p = patches[static_cast<std::size_t>(c)];
@@ -419,6 +452,20 @@ template <class Space> void check_scene(const fuzz::scene& sc, tally& t) {
 
 } // namespace
 
+/// The lattice generators on a random scene.
+template <class Space> void check_lattice(const fuzz::scene& sc, tally& t) {
+  std::vector<fdem::joint_material> materials;
+  for (const auto& s : sc.sets)
+    materials.push_back(s.material);
+  check_blocks<Space>(sc, generate(sc, Space{}), materials, false, t);
+}
+
+/// The general cutter on a random general scene.
+template <class Space> void check_general(const fuzz::scene& sc, const fdem::scene& s, tally& t) {
+  const auto cut = fdem::generate_scene_blocks<Space>(s);
+  check_blocks<Space>(sc, cut.blocks, cut.materials, true, t);
+}
+
 TEST_CASE("fuzz: random scenes tile the domain, their contacts are sound, 1000 steps stay bounded",
           "[fuzz]") {
   hard::one_thread serial; // models of at most a few hundred blocks: one thread is fastest
@@ -427,11 +474,30 @@ TEST_CASE("fuzz: random scenes tile the domain, their contacts are sound, 1000 s
     const fuzz::scene sc = fuzz::random_scene(seed);
     INFO("replay: FDEM_FUZZ_SEED=" << seed << "  scene: " << sc.describe());
     if (sc.three_d)
-      check_scene<space_3d>(sc, t);
+      check_lattice<space_3d>(sc, t);
     else
-      check_scene<plane_strain>(sc, t);
+      check_lattice<plane_strain>(sc, t);
   }
   std::printf("fuzz: %ld cases (%ld with no block), %ld blocks, %ld contacts, %ld steps\n", t.cases,
               t.empty, t.blocks, t.contacts, t.steps);
+  CHECK(t.cases > 0);
+}
+
+TEST_CASE("fuzz: the general cutter (1-4 sets, non-convex sections, persistence) on random "
+          "scenes: the same invariants",
+          "[fuzz]") {
+  hard::one_thread serial;
+  tally t;
+  for (const std::uint64_t seed : fuzz::seeds(1, 150)) {
+    fdem::scene general;
+    const fuzz::scene sc = fuzz::random_general_scene(seed, general);
+    INFO("replay: FDEM_FUZZ_SEED=" << seed << "  scene: " << sc.describe());
+    if (sc.three_d)
+      check_general<space_3d>(sc, general, t);
+    else
+      check_general<plane_strain>(sc, general, t);
+  }
+  std::printf("fuzz (general cutter): %ld cases, %ld blocks, %ld contacts, %ld steps\n", t.cases,
+              t.blocks, t.contacts, t.steps);
   CHECK(t.cases > 0);
 }
