@@ -39,3 +39,20 @@ TEST_CASE("fuzz defect 1: a table header opening with a character no key can sta
       "a = [\n[+1, .5],\n[-2, 3]]\n";
   CHECK_THAT(message_of(fine), !Contains("a table header needs a key"));
 }
+
+TEST_CASE("fuzz defect 2: a non-ASCII character outside strings and comments ('20\xc2\xb0') is "
+          "refused, not undefined behaviour in toml++",
+          "[fuzz][scene_file]") {
+  // libFuzzer's second crash (artifact crash-ff47d2b2, U+0222 inside an array): toml++ 3.3's
+  // is_non_ascii_horizontal_whitespace() reaches TOML_UNREACHABLE for U+00A1..U+0499. A user's
+  // "dip_deg = 65\xc2\xb0" took that path too. TOML allows non-ASCII only in strings and comments.
+  for (const std::string& line :
+       {std::string("dip_deg = 65\xc2\xb0"), std::string("a = [1, \xc8\xa2 2]"),
+        std::string("\xc3\xa9 = 1"), std::string("b = \xe3\x80\x80 1")}) {
+    INFO("line " << line);
+    CHECK_THAT(message_of("name = \"x\"\n" + line + "\n"),
+               Contains("case.toml:2:") && Contains("a non-ASCII character outside a string"));
+  }
+  CHECK_THAT(message_of("name = \"d\xc3\xa9j\xc3\xa0 vu \xc2\xb0\" # \xc2\xb0 in a comment\n"),
+             !Contains("non-ASCII"));
+}

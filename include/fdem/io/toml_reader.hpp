@@ -374,11 +374,13 @@ private:
 
 namespace detail {
 
-/// Refuses a table header whose first character cannot start a key ("[@]", "[=]", "[.a]",
-/// "[\x01]"): toml++ 3.3 asserts that it can (TOML_ASSERT_ASSUME in parse_key), which is
-/// undefined behaviour in a release build. Table headers are the lines that open with '[' outside
-/// any string, comment, array or inline table; the rest of the syntax is toml++'s to check.
-inline void check_table_headers(std::string_view text, const std::string& source_name) {
+/// Refuses, before toml++ 3.3 sees them, two inputs on which it has undefined behaviour (found by
+/// libFuzzer, scripts/fuzz_scene.sh): a table header whose first character cannot start a key
+/// ("[@]", "[=]", "[.a]", "[\x01]": TOML_ASSERT_ASSUME in parse_key), and a non-ASCII character
+/// outside strings and comments ("20°", U+0222: TOML_UNREACHABLE in its whitespace table). TOML
+/// allows neither. Table headers are the lines that open with '[' outside any string, comment,
+/// array or inline table; the rest of the syntax is toml++'s to check.
+inline void check_toml_text(std::string_view text, const std::string& source_name) {
   const std::size_t n = text.size();
   long line = 1;
   std::size_t line_start = 0;
@@ -386,7 +388,13 @@ inline void check_table_headers(std::string_view text, const std::string& source
   bool at_line_start = true, header = false;
   auto bare = [](char c) {
     return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_' ||
-           c == '-' || static_cast<unsigned char>(c) >= 0x80; // non-ASCII: toml++ refuses it itself
+           c == '-';
+  };
+  auto refuse = [&](std::size_t at, const std::string& why) {
+    const long column = static_cast<long>(at - line_start) + 1;
+    throw scene_file_error(source_name + ":" + std::to_string(line) + ":" + std::to_string(column) +
+                               ": TOML syntax error: " + why,
+                           "", line, column);
   };
   for (std::size_t i = 0; i < n; ++i) {
     const char c = text[i];
@@ -398,6 +406,9 @@ inline void check_table_headers(std::string_view text, const std::string& source
       continue;
     }
     if (c == ' ' || c == '\t' || c == '\r') continue;
+    if (static_cast<unsigned char>(c) >= 0x80)
+      refuse(i, "a non-ASCII character outside a string or comment (TOML allows one only inside "
+                "quotes or after #)");
     if (c == '#') { // a comment runs to the end of the line
       while (i + 1 < n && text[i + 1] != '\n')
         ++i;
@@ -432,14 +443,9 @@ inline void check_table_headers(std::string_view text, const std::string& source
       if (j < n && text[j] == '[') ++j;
       while (j < n && (text[j] == ' ' || text[j] == '\t'))
         ++j;
-      if (j >= n || !(bare(text[j]) || text[j] == '"' || text[j] == '\'')) {
-        const long column = static_cast<long>(j - line_start) + 1;
-        throw scene_file_error(source_name + ":" + std::to_string(line) + ":" +
-                                   std::to_string(column) +
-                                   ": TOML syntax error: a table header needs a key after '[' "
-                                   "(bare: A-Z a-z 0-9 _ -, or a quoted string)",
-                               "", line, column);
-      }
+      if (j >= n || !(bare(text[j]) || text[j] == '"' || text[j] == '\''))
+        refuse(j, "a table header needs a key after '[' (bare: A-Z a-z 0-9 _ -, or a quoted "
+                  "string)");
       header = true;
     }
     at_line_start = false;
@@ -453,7 +459,7 @@ inline void check_table_headers(std::string_view text, const std::string& source
 
 /// Parses TOML text; a syntax error becomes a scene_file_error with its line and column.
 inline toml::table parse_toml(std::string_view text, const std::string& source_name) {
-  detail::check_table_headers(text, source_name);
+  detail::check_toml_text(text, source_name);
   try {
     return toml::parse(text, source_name);
   } catch (const toml::parse_error& e) {
