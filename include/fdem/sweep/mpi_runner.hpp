@@ -20,6 +20,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <mutex>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -169,8 +170,11 @@ inline sweep_result run_sweep_mpi(const sweep_spec& spec, const problem& f,
   // Rank 0 reads the file back; a failure there (an unwritable directory...) reaches every rank.
   std::vector<std::size_t> pending;
   std::string setup_error;
+  std::optional<io::file_lock> lock; // rank 0 writes the CSV: it holds the lock for the sweep
   if (rank == 0) {
     try {
+      io::make_directories(detail::parent_directory(spec.csv_path));
+      lock.emplace(spec.csv_path + ".lock", "the sweep CSV '" + spec.csv_path + "'");
       pending = detail::resume(spec, opt, res);
     } catch (const std::exception& e) {
       setup_error = std::string("fdem: rank 0 could not prepare the sweep: ") + e.what();

@@ -8,6 +8,7 @@
 
 #include "fdem/detail/require.hpp"
 #include "fdem/io/atomic_file.hpp"
+#include "fdem/io/file_lock.hpp"
 #include "fdem/parallel/openmp.hpp"
 #include "fdem/sweep/point.hpp"
 #include "fdem/sweep/progress.hpp"
@@ -218,6 +219,13 @@ inline void validate_run(const sweep_spec& spec, const sweep_options& opt) {
                         "must be in [6, 17]");
   fdem::detail::require(opt.threads >= 0, "sweep_options.threads", opt.threads,
                         "must be >= 0 (0 = parallel::max_threads())");
+}
+
+/// One process per CSV: a second sweep on the same file is refused, not interleaved. Held by the
+/// process that writes the CSV for the whole sweep (taken before resume()).
+inline io::file_lock lock_result_file(const sweep_spec& spec) {
+  io::make_directories(parent_directory(spec.csv_path));
+  return io::file_lock(spec.csv_path + ".lock", "the sweep CSV '" + spec.csv_path + "'");
 }
 
 /// Reads the CSV of `spec` back (setting aside a stale or foreign one, rewriting one with half or
@@ -439,6 +447,7 @@ inline sweep_result run_sweep(const sweep_spec& spec, const problem& f,
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   };
   sweep_result res;
+  const io::file_lock lock = detail::lock_result_file(spec);
   const std::vector<std::size_t> pending = detail::resume(spec, opt, res);
   const std::size_t to_run =
       opt.limit > 0 && opt.limit < pending.size() ? opt.limit : pending.size();
