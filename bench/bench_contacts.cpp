@@ -3,11 +3,21 @@
 // strain at 1k, 16k and 256k, double and float, 1 and 2 OpenMP threads.
 #include "bench_common.hpp"
 
+#include <cstdlib>
 #include <string>
 
 namespace {
 
 using namespace fdem_bench;
+
+/// The kernel's instruction set: FDEM_BENCH_SIMD=scalar|avx2|avx512 (default: the widest).
+fdem::simd_isa simd_choice() {
+  const char* e = std::getenv("FDEM_BENCH_SIMD");
+  const std::string v = e ? e : "best";
+  for (auto isa : {fdem::simd_isa::scalar, fdem::simd_isa::avx2, fdem::simd_isa::avx512})
+    if (v == fdem::to_string(isa)) return isa;
+  return fdem::simd_isa::best;
+}
 
 struct lattice_size {
   int nx, ny, nz;
@@ -24,12 +34,13 @@ template <class Space, class T> void kernel(benchmark::State& state, lattice_siz
   const auto h = m.hot_view();
   const T dt = static_cast<T>(m.stable_time_step(0.8));
   const fdem::mohr_coulomb_law law{};
+  const fdem::simd_isa isa = fdem::resolve_simd_isa(simd_choice());
   auto sweep = [&] {
 #pragma omp parallel
     for (long k = 0; k < steps_per_call; ++k) {
       int b0, b1;
       fdem::parallel::my_range(h.n_active_contacts, b0, b1);
-      fdem::detail::contact_forces<Space>(h, law, dt, b0, b1);
+      fdem::detail::contact_forces_isa<Space>(isa, h, law, dt, b0, b1);
 #pragma omp barrier
     }
   };
@@ -47,6 +58,7 @@ template <class Space, class T> void kernel(benchmark::State& state, lattice_siz
 template <class Space, class T> void step(benchmark::State& state, lattice_size s) {
   auto& m = lattice<Space, T>(s.nx, s.ny, s.nz);
   fdem::dynamic_relaxation<fdem::mohr_coulomb_law, fdem::local_damping> st;
+  st.simd = simd_choice();
   run_steps(state, m, st, static_cast<int>(state.range(0)));
 }
 

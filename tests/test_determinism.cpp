@@ -27,7 +27,7 @@ fdem::joint_set set_of(double dip_direction, double dip, double spacing, double 
   return s;
 }
 
-template <class Space> fdem::model<Space> jointed_slope() {
+template <class Space, class T = double> fdem::model<Space, T> jointed_slope() {
   // Finer in plane strain, so that both models have a few hundred blocks.
   const double s = Space::dim == 2 ? 0.6 : 1.0;
   const std::vector<fdem::joint_set> sets{set_of(3 * pi / 2, 55 * pi / 180, 0.5 * s, 0.05),
@@ -42,7 +42,7 @@ template <class Space> fdem::model<Space> jointed_slope() {
     rm = fdem::generate_plane_strain(sets, dom, opt);
   else
     rm = fdem::generate_3d(sets, dom, opt);
-  fdem::model<Space> m(rm, density);
+  fdem::model<Space, T> m(rm, density);
   for (int b = 0; b < m.num_blocks(); ++b) {
     const auto c = m.centroid(b);
     const double y = c(Space::dim - 2), z = c(Space::dim - 1);
@@ -57,11 +57,12 @@ template <class Space> fdem::model<Space> jointed_slope() {
 }
 
 template <class Model> struct snapshot {
-  std::vector<double> u, th, v, fs;
+  std::vector<double> u, th, v, fs, out;
   std::vector<std::uint8_t> flags;
 };
 
 template <class Model> snapshot<Model> take(Model& m) {
+  using T = typename Model::scalar;
   snapshot<Model> s;
   for (int b = 0; b < m.num_blocks(); ++b) {
     for (int d = 0; d < Model::D; ++d) {
@@ -73,20 +74,48 @@ template <class Model> snapshot<Model> take(Model& m) {
   }
   const auto h = m.hot_view();
   const std::size_t points = static_cast<std::size_t>(m.num_contacts()) * Model::P;
-  s.fs.assign(h.fs, h.fs + points * Model::NS);
+  s.fs.assign(h.fs, h.fs + points * Model::NS); // float -> double is exact: == stays bitwise
+  const T* f = h.out_f;
+  s.out.assign(f, f + static_cast<std::size_t>(m.num_contacts()) * Model::D);
   s.flags.assign(h.flags, h.flags + points);
   return s;
 }
 
-// Runs a fresh model for n steps on `threads` threads.
-template <class Space, class Damping> snapshot<fdem::model<Space>> run(int threads, long n) {
-  auto m = jointed_slope<Space>();
+// Runs a fresh model for n steps on `threads` threads with the kernel on instruction set `isa`.
+template <class Space, class Damping, class Law = fdem::mohr_coulomb_law, class T = double>
+snapshot<fdem::model<Space, T>> run(int threads, long n,
+                                    fdem::simd_isa isa = fdem::simd_isa::best) {
+  auto m = jointed_slope<Space, T>();
   const int saved = fdem::parallel::max_threads();
   fdem::parallel::set_threads(threads);
-  fdem::dynamic_relaxation<fdem::mohr_coulomb_law, Damping> st;
+  fdem::dynamic_relaxation<Law, Damping> st;
+  st.simd = isa;
   st.do_steps(m, m.stable_time_step(0.8), n);
   fdem::parallel::set_threads(saved);
   return take(m);
+}
+
+template <class Snapshot> void check_moved_and_slipped(const Snapshot& s, bool can_fail = true) {
+  // Something happened: blocks moved and (where the law can fail) some lump points left the
+  // elastic range.
+  double umax = 0;
+  for (double x : s.u)
+    umax = std::max(umax, std::abs(x));
+  CHECK(umax > 1e-6);
+  std::size_t inelastic = 0;
+  for (auto f : s.flags)
+    inelastic += f != 0 ? 1 : 0;
+  if (can_fail) CHECK(inelastic > 0);
+}
+
+// Bitwise: == on doubles, element by element (a vector == compares every element with ==).
+template <class Snapshot> void check_same(const Snapshot& a, const Snapshot& b) {
+  CHECK(a.u == b.u);
+  CHECK(a.th == b.th);
+  CHECK(a.v == b.v);
+  CHECK(a.fs == b.fs);
+  CHECK(a.out == b.out);
+  CHECK(a.flags == b.flags);
 }
 
 template <class Space, class Damping> void check_bitwise(long n) {
@@ -96,21 +125,24 @@ template <class Space, class Damping> void check_bitwise(long n) {
   INFO(Space::name << ", " << Damping::name << " damping: " << m.num_blocks() << " blocks, "
                    << m.num_contacts() << " contacts, " << n << " steps");
   REQUIRE(m.num_blocks() >= 300);
-  // Something happened: blocks moved and some lump points left the elastic range.
-  double umax = 0;
-  for (double x : one.u)
-    umax = std::max(umax, std::abs(x));
-  CHECK(umax > 1e-6);
-  std::size_t inelastic = 0;
-  for (auto f : one.flags)
-    inelastic += f != 0 ? 1 : 0;
-  CHECK(inelastic > 0);
-  // Bitwise: == on doubles, element by element (a vector == compares every element with ==).
-  CHECK(one.u == two.u);
-  CHECK(one.th == two.th);
-  CHECK(one.v == two.v);
-  CHECK(one.fs == two.fs);
-  CHECK(one.flags == two.flags);
+  check_moved_and_slipped(one);
+  check_same(one, two);
+}
+
+// Every instruction set this CPU has against the scalar kernel, on 1 and 2 threads.
+template <class Space, class Law, class T> void check_isas(long n) {
+  const auto scalar = run<Space, fdem::local_damping, Law, T>(1, n, fdem::simd_isa::scalar);
+  check_moved_and_slipped(scalar, Law::strength_type::can_fail);
+  int compared = 0;
+  for (auto isa : {fdem::simd_isa::avx2, fdem::simd_isa::avx512}) {
+    if (!fdem::simd_isa_available(isa)) continue;
+    INFO(Space::name << ", " << (sizeof(T) == 4 ? "float" : "double") << ", "
+                     << fdem::to_string(isa));
+    check_same(scalar, run<Space, fdem::local_damping, Law, T>(1, n, isa));
+    check_same(scalar, run<Space, fdem::local_damping, Law, T>(2, n, isa));
+    ++compared;
+  }
+  if (compared == 0) WARN("no SIMD instruction set on this CPU or build: scalar only");
 }
 
 } // namespace
@@ -127,6 +159,26 @@ TEST_CASE("1 and 2 threads: bitwise identical steps", "[determinism]") {
     check_bitwise<fdem::plane_strain, fdem::kinetic_damping>(300);
   }
   SECTION("3D, kinetic damping") { check_bitwise<fdem::space_3d, fdem::kinetic_damping>(300); }
+}
+
+TEST_CASE("every instruction set: bitwise the scalar kernel's steps", "[determinism][simd]") {
+  // The lanes run the scalar kernel's operations without FMA contraction, and hand every contact
+  // with a broken, slipping or torn point to the scalar per-point law: == throughout. 300 steps
+  // as above (slip and breaks spread, so both paths are exercised); float and double; the
+  // brittle law and the dashpot slot take the fast path's other branches.
+  using brittle = fdem::brittle_mohr_coulomb_law;
+  using dashpot = fdem::contact_law<fdem::mohr_coulomb<>, fdem::contact_dashpot>;
+  SECTION("plane strain, double") {
+    check_isas<fdem::plane_strain, fdem::mohr_coulomb_law, double>(300);
+  }
+  SECTION("3D, double") { check_isas<fdem::space_3d, fdem::mohr_coulomb_law, double>(300); }
+  SECTION("plane strain, float") {
+    check_isas<fdem::plane_strain, fdem::mohr_coulomb_law, float>(300);
+  }
+  SECTION("3D, float") { check_isas<fdem::space_3d, fdem::mohr_coulomb_law, float>(300); }
+  SECTION("3D, brittle") { check_isas<fdem::space_3d, brittle, double>(300); }
+  SECTION("plane strain, dashpots") { check_isas<fdem::plane_strain, dashpot, double>(300); }
+  SECTION("3D, elastic") { check_isas<fdem::space_3d, fdem::linear_elastic_law, double>(100); }
 }
 
 TEST_CASE("1 and 2 threads: the same relax() result", "[determinism]") {

@@ -44,6 +44,10 @@ public:
   /// Models with fewer active contacts step on one thread: a team's barriers cost more than the
   /// work (results are the same either way).
   int min_parallel_contacts = 256;
+  /// Instruction set of the contact kernel: the widest this CPU has by default. Every choice
+  /// gives bitwise the same results (no FMA contraction in the lanes); laws other than the
+  /// stock ones always run scalar.
+  simd_isa simd = simd_isa::best;
 
   dynamic_relaxation() = default;
   dynamic_relaxation(Law l, Damping d) : law(l), damping(d) {}
@@ -63,6 +67,7 @@ public:
     damping.prepare(dt);
     if (diagnose || Damping::kinetic) diag_.resize(static_cast<std::size_t>(m.num_blocks()) * 3);
     auto h = m.hot_view();
+    isa_ = lanes_possible(m) ? resolve_simd_isa(simd) : simd_isa::scalar;
     double* diag = diag_.empty() ? nullptr : diag_.data();
     const T tdt = static_cast<T>(dt);
     FDEM_OMP(parallel if (h.n_active_contacts >= min_parallel_contacts)) {
@@ -139,6 +144,14 @@ public:
   void reset() { last_ke_ = 0.0; }
 
 private:
+  /// Lanes need the stock laws and element offsets that fit the gathers' 32-bit indices.
+  template <class Model> static bool lanes_possible(const Model& m) {
+    constexpr long long per_contact = Model::P * Model::NS, per_block = 3 * Model::D + 2 * Model::R;
+    return detail::lanes_for_law<Law> &&
+           static_cast<long long>(m.num_contacts()) * per_contact < (1LL << 31) &&
+           static_cast<long long>(m.num_blocks()) * per_block < (1LL << 31);
+  }
+
   /// Blocks per chunk of the sweep: a chunk's own contacts are computed, then its free blocks
   /// are integrated while their sums and state are still in L1.
   static constexpr int chunk = 32;
@@ -213,8 +226,8 @@ private:
   void sweep(const Hot& h, T dt, const share& sh, int fq, double* diag) const {
     for (int b = sh.blo; b < sh.bhi; b += chunk) {
       const int e = b + chunk < sh.bhi ? b + chunk : sh.bhi;
-      detail::contacts_sweep<Space, Out>(h, law, dt, h.own_offset[b], h.own_offset[e],
-                                         e <= sh.zone ? h.n_blocks : sh.bhi);
+      detail::contacts_sweep_isa<Space, Out>(isa_, h, law, dt, h.own_offset[b], h.own_offset[e],
+                                             e <= sh.zone ? h.n_blocks : sh.bhi);
       const int fe = lower_index(h.free_blocks, fq, h.n_free_blocks, e);
       update_blocks<Space, Record>(h, dt, fq, fe, diag);
       reset_sums<Space>(h, b, e);
@@ -283,6 +296,7 @@ private:
   }
 
   std::vector<double> diag_;
+  simd_isa isa_ = simd_isa::scalar; ///< what do_steps resolved `simd` to
   double last_ke_ = 0.0;
   bool reset_ = false;
 };
