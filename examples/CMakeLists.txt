@@ -3,7 +3,7 @@
 # fdem_add_example(<name> <source>...): an executable linking fdem::fdem, with fdem's warnings.
 function(fdem_add_example name)
   add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE fdem::fdem)
+  target_link_libraries(${name} PRIVATE fdem::fdem CLI11::CLI11)
   fdem_target_warnings(${name})
   fdem_target_native(${name})
 endfunction()
@@ -22,4 +22,112 @@ fdem_add_example(fig03 fig03.cpp)
 fdem_add_example(fig04 fig04.cpp)
 fdem_add_example(fig05 fig05.cpp)
 fdem_add_example(fig06 fig06.cpp)
+fdem_add_example(vtk_slope vtk_slope.cpp)
+fdem_add_example(table4 table4.cpp)
 # ---- end of example executables ----------------------------------------------------------------
+
+# ---- the fdem runner (scene files: needs toml++) -------------------------------------------------
+# The target is fdem_runner (fdem is the library's); the program is `fdem`, installed in bin/.
+if(tomlplusplus_FOUND)
+  fdem_add_example(fdem_runner runner/main.cpp runner/cmd_check.cpp runner/cmd_run.cpp
+                   runner/cmd_critical_depth.cpp)
+  target_link_libraries(fdem_runner PRIVATE tomlplusplus::tomlplusplus)
+  set_target_properties(fdem_runner PROPERTIES OUTPUT_NAME fdem)
+  install(TARGETS fdem_runner RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()
+
+# ---- bad command lines: every program refuses what an option cannot mean ----------------------
+# fdem_cli_test(<name> <regex> <program> <args>...): the program exits 2 with <regex> on stderr
+# and writes nothing (its --out directory is not created).
+if(FDEM_BUILD_TESTS)
+  function(fdem_cli_test name regex program)
+    set(out "${CMAKE_CURRENT_BINARY_DIR}/cli_tests/${name}")
+    add_test(NAME cli.${name}
+      COMMAND ${CMAKE_COMMAND} "-DCOMMAND=$<TARGET_FILE:${program}>;${ARGN};--out;${out}"
+              -DEXPECT_RC=2 "-DEXPECT_STDERR=${regex}" "-DNOT_CREATED=${out}"
+              -P ${PROJECT_SOURCE_DIR}/tests/cli/expect_exit.cmake)
+  endfunction()
+  foreach(p fig03 fig04 fig05 fig06 fig07 fig08 fig09 fig10 fig11 fig12 fig13 table1 table4
+            vtk_slope accuracy_cost)
+    fdem_cli_test(${p}.threads_abc "${p}: --threads: 'abc' is not a thread count" ${p} --threads abc)
+    fdem_cli_test(${p}.threads_2x "--threads: '2x' is not a thread count" ${p} --threads 2x)
+    fdem_cli_test(${p}.threads_0 "--threads: '0' is not a thread count: give an integer in \\[1, 4096\\] or auto" ${p} --threads 0)
+    fdem_cli_test(${p}.threads_negative "--threads: '-1' is not a thread count" ${p} --threads -1)
+    fdem_cli_test(${p}.unknown_option "${p}: The following argument was not expected: --bogus" ${p} --bogus)
+  endforeach()
+  fdem_cli_test(fig03.step_negative "--step: -1 is out of range: must be > 0 m" fig03 --step -1)
+  fdem_cli_test(fig03.to_text "--to: 'deep' is not a number" fig03 --to deep)
+  fdem_cli_test(fig06.final_nan "--final: 'nan' is not a number" fig06 --final nan)
+  fdem_cli_test(fig06.c_tolerance_zero "--c-tolerance: 0 is out of range: must be > 0 MPa" fig06 --c-tolerance 0)
+  fdem_cli_test(fig13.cohesion_negative "--cohesion: -0.1 is out of range: must be >= 0 MPa" fig13 --cohesion -0.1)
+  fdem_cli_test(fig13.resolution_inf "--resolution: 'inf' is not a number" fig13 --resolution inf)
+  fdem_cli_test(fig13.step_zero "--step: 0 is out of range" fig13 --step 0)
+  fdem_cli_test(fig13.spacing_text "--spacing: '2m' is not a number" fig13 --spacing 2m)
+  fdem_cli_test(fig13.shift_out "--shift: 3 is out of range: must be in \\[-1, 1\\]" fig13 --shift 3)
+  fdem_cli_test(fig13.intact_tensile_negative "--intact-tensile: -1 is out of range" fig13 --intact-tensile -1)
+  fdem_cli_test(fig13.theta_90 "--theta: list item 2: 90 is out of range: must be in \\(0, 90\\) deg" fig13 --theta 60,90)
+  fdem_cli_test(fig13.parallel_word "--parallel: 'both' is not one of auto\\|across\\|inside" fig13 --parallel both)
+  fdem_cli_test(table1.tensile_text "--tensile: 'high' is not a number" table1 --tensile high)
+  fdem_cli_test(table1.resolution_negative "--resolution: -1 is out of range" table1 --resolution -1)
+  fdem_cli_test(table1.step_text "--step: '1,5' is not a number" table1 --step 1,5)
+  fdem_cli_test(table1.theta_empty_item "--theta: list item 2: '' is not a number" table1 --theta 60,,70)
+  fdem_cli_test(table1.parallel_word "--parallel: 'x' is not one of" table1 --parallel x)
+  fdem_cli_test(fig07.resolution_zero "--resolution: 0 is out of range: must be > 0 m" fig07 --resolution 0)
+  fdem_cli_test(fig08.step_text "--step: 'four' is not a number" fig08 --step four)
+  fdem_cli_test(fig09.spacing_negative "--spacing: -2 is out of range" fig09 --spacing -2)
+  fdem_cli_test(fig10.parallel_word "--parallel: 'all' is not one of" fig10 --parallel all)
+  fdem_cli_test(fig11.fresh_value "fig11: The following argument was not expected: yes" fig11 --fresh yes)
+  fdem_cli_test(fig12.resolution_nan "--resolution: 'nan' is not a number" fig12 --resolution nan)
+  fdem_cli_test(table4.sensitivity_word "--sensitivity: 'yes' is not one of 0\\|1" table4 --sensitivity yes)
+  fdem_cli_test(table4.parallel_word "--parallel: 'x' is not one of" table4 --parallel x)
+  fdem_cli_test(vtk_slope.step_zero "--step: 0 is out of range: must be > 0 m" vtk_slope --step 0)
+  fdem_cli_test(vtk_slope.to_text "--to: 'far' is not a number" vtk_slope --to far)
+  fdem_cli_test(vtk_slope.encoding_word "--encoding: 'xml' is not one of auto\\|ascii\\|binary" vtk_slope --encoding xml)
+  fdem_cli_test(vtk_slope.space_word "--space: '2d' is not one of plane_strain\\|3d" vtk_slope --space 2d)
+  fdem_cli_test(accuracy_cost.knob_unknown "--knob: 'speed' is not one of" accuracy_cost --knob step_m,speed)
+
+  # The runner: every shipped scene checks; bad scene files and options are refused (exit 2,
+  # nothing written); a small scene runs to an answer and writes its CSV and JSON.
+  if(TARGET fdem_runner)
+    set(scenes ${PROJECT_SOURCE_DIR}/examples/scenes)
+    set(test_scenes ${PROJECT_SOURCE_DIR}/tests/scenes)
+    function(fdem_runner_test name rc stderr_regex)
+      set(out "${CMAKE_CURRENT_BINARY_DIR}/runner_tests/${name}")
+      add_test(NAME runner.${name}
+        COMMAND ${CMAKE_COMMAND} "-DCOMMAND=$<TARGET_FILE:fdem_runner>;${ARGN};--out;${out}"
+                -DEXPECT_RC=${rc} "-DEXPECT_STDERR=${stderr_regex}" ${FDEM_RUNNER_TEST_EXTRA}
+                $<$<EQUAL:${rc},2>:-DNOT_CREATED=${out}>
+                -P ${PROJECT_SOURCE_DIR}/tests/cli/expect_exit.cmake)
+    endfunction()
+    foreach(scene sect41 table1_theta65 benched_four_sets wedge_3d)
+      set(FDEM_RUNNER_TEST_EXTRA "-DEXPECT_STDOUT=blocks .*contacts .*lump points .*time step")
+      fdem_runner_test(check.${scene} 0 "" check ${scenes}/${scene}.toml)
+    endforeach()
+    set(FDEM_RUNNER_TEST_EXTRA "")
+    foreach(cmd check run critical-depth)
+      fdem_runner_test(${cmd}.bad_typo 2
+        "bad_typo.toml:6:1: unknown key 'resolutoin_m' in \\[search\\] \\(did you mean 'resolution_m'\\?\\)"
+        ${cmd} ${test_scenes}/bad_typo.toml)
+    endforeach()
+    fdem_runner_test(run.bad_range 2 "bad_range.toml:7:13: sets\\[1\\].spacing_m = -2 is invalid: must be > 0 m"
+      run ${test_scenes}/bad_range.toml)
+    fdem_runner_test(run.bad_combination 2
+      "damping = none is not compiled into this runner; compiled: \\{mohr_coulomb/local"
+      run ${test_scenes}/bad_combination.toml)
+    fdem_runner_test(check.bad_memory 2 "the domain would hold about [0-9]+ blocks, above the limit"
+      check ${test_scenes}/bad_memory.toml)
+    fdem_runner_test(check.missing_file 2 "File does not exist" check ${test_scenes}/none.toml)
+    fdem_runner_test(check.threads_abc 2 "--threads: 'abc' is not a thread count"
+      check ${scenes}/sect41.toml --threads abc)
+    fdem_runner_test(no_subcommand 2 "^fdem: .*\\(try --help\\)")
+    set(FDEM_RUNNER_TEST_EXTRA "")
+    set(small "${CMAKE_CURRENT_BINARY_DIR}/runner_tests/critical_depth.small_slope")
+    set(FDEM_RUNNER_TEST_EXTRA "-DEXPECT_STDOUT=Ds [0-9.]+ m \\(bracket"
+        "-DCREATED=${small}/critical_depth.csv\;${small}/critical_depth.json")
+    fdem_runner_test(critical_depth.small_slope 0 "" critical-depth ${test_scenes}/small_slope.toml)
+    set(small "${CMAKE_CURRENT_BINARY_DIR}/runner_tests/run.small_slope")
+    set(FDEM_RUNNER_TEST_EXTRA "-DEXPECT_STDOUT=depth 0 m: stable"
+        "-DCREATED=${small}/run.csv\;${small}/run.json")
+    fdem_runner_test(run.small_slope 0 "" run ${test_scenes}/small_slope.toml)
+  endif()
+endif()
