@@ -128,10 +128,8 @@ install(FILES "${CMAKE_CURRENT_BINARY_DIR}/fdemConfig.cmake"
 # options with CLI11 (Debian libtomlplusplus-dev, libcli11-dev; scripts/install_deps.sh). Only
 # the programs and tests that use them look for them: fdem::fdem needs neither.
 if(FDEM_BUILD_TESTS OR FDEM_BUILD_EXAMPLES)
-  find_package(tomlplusplus 3 QUIET)
-  if(NOT tomlplusplus_FOUND)
-    message(STATUS "fdem: toml++ not found - the fdem runner and the scene-file tests are off")
-  endif()
+  # REQUIRED: the scene-file tests and the runner must never be skipped silently.
+  find_package(tomlplusplus 3 REQUIRED)
 endif()
 if(FDEM_BUILD_EXAMPLES)
   find_package(CLI11 2 REQUIRED)
