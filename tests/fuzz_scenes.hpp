@@ -251,6 +251,18 @@ inline scene random_scene(std::uint64_t seed, double max_blocks_2d = 400,
   return sc;
 }
 
+/// Replaces the section of both descriptions by its bounding box.
+inline void geometry_fallback(scene& sc, fdem::scene& general) {
+  fdem::geometry::vec2 lo = sc.domain.section[0], hi = lo;
+  for (const auto& v : sc.domain.section) {
+    lo = lo.cwiseMin(v);
+    hi = hi.cwiseMax(v);
+  }
+  sc.domain.section = fdem::rectangle(lo.x(), lo.y(), hi.x(), hi.y());
+  general.section = sc.domain.section;
+  sc.notes += "(section not simple: its bounding box); ";
+}
+
 /// A random general scene (the cutter of fdem/rockmass/cut.hpp, through build.hpp): 1-6 sets
 /// (in-plane ones for plane strain), non-convex sections, non-persistent sets with regular or
 /// random traces, near-parallel pairs; spacings capped so the model has at most `max_blocks`.
@@ -323,6 +335,11 @@ inline scene random_general_scene(std::uint64_t seed, fdem::scene& general,
     sc.sets.push_back(tmp);
   }
   (void)measure;
+  try { // a draw the scene refuses (a section that is not simple) falls back to its bounding box
+    fdem::validate(general);
+  } catch (const fdem::invalid_parameter&) {
+    geometry_fallback(sc, general);
+  }
   sc.notes += "general cutter; ";
   return sc;
 }
