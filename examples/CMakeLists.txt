@@ -35,7 +35,7 @@ fdem_add_example(table4 table4.cpp)
 # The target is fdem_runner (fdem is the library's); the program is `fdem`, installed in bin/.
 if(tomlplusplus_FOUND)
   fdem_add_example(fdem_runner runner/main.cpp runner/cmd_check.cpp runner/cmd_run.cpp
-                   runner/cmd_critical_depth.cpp runner/cmd_tilt.cpp)
+                   runner/cmd_critical_depth.cpp runner/cmd_tilt.cpp runner/cmd_fos.cpp)
   target_link_libraries(fdem_runner PRIVATE tomlplusplus::tomlplusplus)
   set_target_properties(fdem_runner PROPERTIES OUTPUT_NAME fdem)
   install(TARGETS fdem_runner RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
@@ -143,5 +143,20 @@ if(FDEM_BUILD_TESTS)
       "bad_tilt_typo.toml:6:1: unknown key 'frcition_deg' in \\[tilt\\] \\(did you mean 'friction_deg'\\?\\)"
       tilt ${test_scenes}/bad_tilt_typo.toml)
     fdem_runner_test(tilt.not_a_tilt_file 2 "no \\[tilt\\] table" tilt ${scenes}/sect41.toml)
+    # fos on the small slope at stage 1 with a coarse bracket ([fos] tolerance 0.2, one trial
+    # per round) so it ends in seconds; the report prints F inside its bracket.
+    set(fos "${CMAKE_CURRENT_BINARY_DIR}/runner_tests/fos.small_slope")
+    set(FDEM_RUNNER_TEST_EXTRA "-DEXPECT_STDOUT=F [0-9.]+ \\(bracket \\[[0-9.]+, [0-9.]+\\]\\) at depth"
+        "-DCREATED=${fos}/fos.csv\;${fos}/fos.json")
+    fdem_runner_test(fos.small_slope 0 "" fos ${test_scenes}/small_slope_fos.toml --stage 1 --quiet)
+    set(FDEM_RUNNER_TEST_EXTRA "")
+    fdem_runner_test(fos.bad_typo 2
+      "bad_fos_typo.toml:32:1: unknown key 'tolerence' in \\[fos\\] \\(did you mean 'tolerance'\\?\\)"
+      fos ${test_scenes}/bad_fos_typo.toml)
+    fdem_runner_test(fos.bad_range 2
+      "bad_fos_range.toml:32:20: fos.trials_per_round = 0 is invalid: must be an integer in \\[1, 64\\]"
+      fos ${test_scenes}/bad_fos_range.toml)
+    fdem_runner_test(fos.bad_stage 2 "--stage 99 is beyond the plan"
+      fos ${test_scenes}/small_slope.toml --stage 99)
   endif()
 endif()

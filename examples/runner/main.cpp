@@ -3,6 +3,7 @@
 // Exit codes: 0 an answer, 1 the model did not reach one, 2 bad input (nothing written).
 #include "cmd_check.hpp"
 #include "cmd_critical_depth.hpp"
+#include "cmd_fos.hpp"
 #include "cmd_run.hpp"
 #include "cmd_tilt.hpp"
 
@@ -22,6 +23,7 @@ int main(int argc, char** argv) {
   runner::add_run_command(app, ctx, status);
   runner::add_critical_depth_command(app, ctx, status);
   runner::add_tilt_command(app, ctx, status);
+  runner::add_fos_command(app, ctx, status);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,0 +1,203 @@
+// `fdem fos SCENE [--stage K | --depth D] [--tolerance T]`: the scene's excavation stages run
+// to stage K (stage 0 = the unexcavated slope; default: the plan's last stage), then the factor
+// of safety F (fdem::factor_of_safety: c, tan(phi) and optionally sigma_t divided by F until the
+// state fails) from that equilibrium. When a stage on the way fails, F is taken at the deepest
+// stable stage instead (rebuilt from the start). An optional [fos] table sets the search;
+// options given on the command line override it. Writes fos.csv (one row per trial) and
+// fos.json (the summary, with the mechanism of the failed trial at the bracket's top).
+#include "cmd_fos.hpp"
+
+#include "fdem/stability/factor_of_safety.hpp"
+
+namespace runner {
+
+namespace {
+
+struct fos_request {
+  int stage = -1;     ///< -1 = not asked
+  double depth = NAN; ///< NaN = not asked
+  double tolerance = NAN;
+};
+
+/// [fos]: tolerance, trials_per_round, expansion, max_factor, reduce_tensile, reduce_intact.
+fdem::fos_options read_fos_table(const fdem::io::scene_document& doc, const fos_request& rq) {
+  using range = fdem::io::value_range;
+  auto r = doc.extension("fos");
+  fdem::fos_options o;
+  o.tolerance = r.number("tolerance", o.tolerance, range::open_closed(0.0, 1.0));
+  o.trials_per_round = static_cast<int>(r.integer("trials_per_round", o.trials_per_round, 1, 64));
+  o.expansion = r.number("expansion", o.expansion, {1.0, 10.0, true, false});
+  o.max_factor = r.number("max_factor", o.max_factor, {1.0, 1e6, true, false});
+  o.reduce_tensile = r.boolean("reduce_tensile", o.reduce_tensile);
+  const bool reduce_intact = r.boolean("reduce_intact", true);
+  r.finish();
+  if (std::isfinite(rq.tolerance)) o.tolerance = rq.tolerance;
+  if (!reduce_intact) {
+    // General scenes put intact_rock after the sets' materials (tag = set count).
+    const int sets = static_cast<int>(doc.scene.sets.size());
+    for (int k = 0; k < sets; ++k)
+      o.materials.push_back(k);
+  }
+  return o;
+}
+
+/// The plan's stage index that `rq` asks for (0 = unexcavated).
+int target_stage(const fdem::scene& s, const fos_request& rq) {
+  const auto plan = fdem::excavation_plan_of(s);
+  const int last = static_cast<int>(plan.size());
+  if (rq.stage >= 0) {
+    if (rq.stage > last)
+      throw fdem::invalid_parameter("fdem fos: --stage " + std::to_string(rq.stage) +
+                                    " is beyond the plan: stages 0.." + std::to_string(last));
+    return rq.stage;
+  }
+  if (std::isfinite(rq.depth)) {
+    int k = 0; // the deepest stage not deeper than D
+    for (int i = 0; i < last; ++i)
+      if (plan[static_cast<std::size_t>(i)].depth <= rq.depth + 1e-9) k = i + 1;
+    return k;
+  }
+  return last;
+}
+
+template <class Space, class Law, class Damping>
+int fos(const fdem::io::scene_document& doc, const fos_request& rq, runner_context& ctx) {
+  const auto& s = doc.scene;
+  const fdem::fos_options base_opt = read_fos_table(doc, rq);
+  const int target = target_stage(s, rq);
+  const auto plan = fdem::excavation_plan_of(s);
+  progress_line line(ctx.quiet);
+  stage_status status;
+  status.stages_planned = target + 1;
+
+  // Runs stages 0..upto on a fresh model; returns the records (stops at the first failure).
+  auto run_to = [&](fdem::prepared_scene<Space>& p, int upto) {
+    progress_stepper<Law, Damping> st(fdem::scene_stepper<Law, Damping>(s), line, status);
+    std::vector<fdem::stage_record> out;
+    for (int k = 0; k <= upto; ++k) {
+      const double d = k == 0 ? 0.0 : plan[static_cast<std::size_t>(k - 1)].depth;
+      status.depth = d;
+      out.push_back(k == 0
+                        ? fdem::run_stage(p.sm, st, 0.0, fdem::stage_region{}, p.relax)
+                        : fdem::run_stage(p.sm, st, d, plan[static_cast<std::size_t>(k - 1)].region,
+                                          p.relax));
+      if (out.back().relax.verdict != fdem::verdict::stable) break;
+    }
+    return out;
+  };
+  auto p = prepare<Space>(s);
+  if (!ctx.quiet)
+    std::cerr << "fdem fos: " << s.name << ": " << combination_text(s) << ", "
+              << p.sm.model.num_blocks() << " blocks, " << p.sm.model.num_contacts()
+              << " contacts, stages 0.." << target << "\n";
+  auto history = run_to(p, target);
+  int used = static_cast<int>(history.size()) - 1;
+  const bool target_failed = history.back().relax.verdict != fdem::verdict::stable;
+  if (target_failed) {
+    if (used == 0) {
+      line.finish();
+      std::cout << s.name << ": the unexcavated slope does not stand ("
+                << history.back().relax.reason << "): no equilibrium to reduce\n";
+      return exit_no_answer;
+    }
+    --used;
+    p = prepare<Space>(s);
+    status.stages_planned = used + 1;
+    run_to(p, used);
+  }
+  line.finish();
+  const double depth = used == 0 ? 0.0 : plan[static_cast<std::size_t>(used - 1)].depth;
+  if (!ctx.quiet)
+    std::cerr << "  strength reduction at stage " << used << " (depth " << depth << " m)\n";
+  fdem::fos_options o = base_opt;
+  o.relax = p.relax;
+  const auto r = fdem::factor_of_safety(p.sm.model, fdem::scene_stepper<Law, Damping>(s), o);
+  const double wall = ctx.clock.seconds();
+
+  example::csv trials("round,factor,verdict,steps,max_displacement_m,wall_seconds,reason");
+  for (const auto& t : r.history)
+    trials.row(t.round, t.factor, fdem::to_string(t.verdict), t.steps, t.max_displacement,
+               t.wall_seconds, t.reason);
+  auto j = summary_head(ctx, doc, "fos");
+  model_counts(j, p.sm.model);
+  json at = json::object();
+  at.integer("stage", used).num("depth_m", depth).integer("target_stage", target);
+  at.boolean("target_failed", target_failed);
+  j.sub("state", at);
+  std::string blocks, points;
+  for (const int b : r.failure.moving_blocks)
+    blocks += (blocks.empty() ? "" : ", ") + std::to_string(b);
+  for (const auto& q : r.failure.slipping_points)
+    points += std::string(points.empty() ? "" : ", ") + "[" + std::to_string(q.contact) + ", " +
+              std::to_string(q.point) + "]";
+  json result = json::object();
+  result.boolean("found", r.found)
+      .num("fos", r.fos)
+      .add("bracket",
+           "[" + json::number(r.stable_factor) + ", " + json::number(r.failed_factor) + "]")
+      .num("tolerance", o.tolerance)
+      .boolean("reduce_tensile", o.reduce_tensile)
+      .integer("trials", r.trials)
+      .integer("rounds", r.rounds)
+      .integer("steps", r.steps)
+      .str("reason", r.reason);
+  j.sub("result", result);
+  std::string trials_json;
+  for (const auto& t : r.history) {
+    json one = json::object();
+    one.integer("round", t.round)
+        .num("factor", t.factor)
+        .str("verdict", fdem::to_string(t.verdict));
+    trials_json += (trials_json.empty() ? "" : ", ") + one.text();
+  }
+  j.add("trials", "[" + trials_json + "]");
+  json mech = json::object();
+  mech.add("moving_blocks", "[" + blocks + "]").add("slip_points", "[" + points + "]");
+  j.sub("mechanism", mech);
+  j.sub("stages", stage_verdicts(history));
+  j.num("wall_seconds", wall);
+  const std::string csv = write_result(ctx, "fos.csv", trials.text());
+  const std::string js = write_result(ctx, "fos.json", j.text() + "\n");
+
+  std::ostringstream os;
+  if (target_failed)
+    os << "stage " << used + 1 << " failed: F from the deepest stable stage " << used << "\n";
+  if (r.found)
+    os << "F " << r.fos << " (bracket [" << r.stable_factor << ", " << r.failed_factor
+       << "]) at depth " << depth << " m: " << r.reason << "\n";
+  else
+    os << "no factor of safety: " << r.reason << "\n";
+  os << "trials " << r.trials << ", moving blocks " << r.failure.moving_blocks.size() << ", wall "
+     << wall << " s\nresults " << csv << ", " << js << "\n";
+  std::cout << os.str();
+  return r.found ? exit_ok : exit_no_answer;
+}
+
+} // namespace
+
+void add_fos_command(CLI::App& app, runner_context& ctx, int& exit_status) {
+  auto* cmd = app.add_subcommand(
+      "fos", "the factor of safety (strength reduction) of a scene after its excavation stages");
+  add_common_options(*cmd, ctx);
+  static fos_request rq;
+  auto* stage = cmd->add_option("--stage", rq.stage,
+                                "stage to reduce at (0 = unexcavated; "
+                                "default: the plan's last)")
+                    ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--depth", rq.depth, "m: the deepest stage not deeper than this")
+      ->check(CLI::NonNegativeNumber)
+      ->excludes(stage);
+  cmd->add_option("--tolerance", rq.tolerance, "width of the F bracket (overrides [fos])")
+      ->check(CLI::PositiveNumber);
+  cmd->callback([&ctx, &exit_status] {
+    exit_status = guarded("fos", [&ctx] {
+      const auto doc = load_scene(ctx);
+      return dispatch(doc.scene, [&](auto space, auto law, auto damping) {
+        return fos<typename decltype(space)::type, typename decltype(law)::type,
+                   typename decltype(damping)::type>(doc, rq, ctx);
+      });
+    });
+  });
+}
+
+} // namespace runner
