@@ -1,9 +1,11 @@
 #!/usr/bin/env bash
 # libFuzzer on the scene-file reader (fdem/io/scene_file.hpp): builds tests/fuzz/fuzz_scene_file.cpp
 # with clang 14 and -fsanitize=fuzzer,address,undefined into build/fuzz/, seeds the corpus with the
-# shipped scenes (examples/scenes/*.toml) and tests/fuzz/corpus/*.toml, gives it a dictionary of the
-# reader's keys, and fuzzes for a fixed time. A crash, sanitizer report, leak, uncaught exception
-# or hang (> 10 s on one input) stops it with the input saved under build/fuzz/artifacts/.
+# shipped scenes (examples/scenes/*.toml), tests/fuzz/corpus/*.toml and the inputs that once
+# crashed it (tests/fuzz/regressions/*.toml, each with its test in tests/test_fuzz_regressions.cpp),
+# gives it a dictionary of the reader's keys, and fuzzes for a fixed time. A crash, sanitizer
+# report, leak, uncaught exception or hang (> 10 s on one input) stops it with the input saved
+# under build/fuzz/artifacts/.
 #   bash scripts/fuzz_scene.sh [--seconds N (default 300)]
 # Exits non-zero when libFuzzer found a defect. Prints the executions and the time.
 set -euo pipefail
@@ -17,7 +19,7 @@ while [[ $# -gt 0 ]]; do
       shift
       ;;
     -h | --help)
-      sed -n '2,8p' "$0"
+      sed -n '2,10p' "$0"
       exit 0
       ;;
     *)
@@ -51,7 +53,7 @@ grep -oh '"[a-z_0-9]*"' include/fdem/io/scene_file.hpp include/fdem/io/toml_read
 printf '%s\n' '"="' '"[["' '"]]"' '"["' '"]"' '"\x0A"' '"true"' '"false"' '"1e308"' '"-0"' \
   '"nan"' '"inf"' >>"$out/scene.dict"
 shopt -s nullglob
-seeds=(examples/scenes/*.toml tests/fuzz/corpus/*.toml)
+seeds=(examples/scenes/*.toml tests/fuzz/corpus/*.toml tests/fuzz/regressions/*.toml)
 cp "${seeds[@]}" "$out/corpus/"
 echo "==== fuzz for ${seconds} s from ${#seeds[@]} seed scenes (${seeds[*]})"
 start=$(date +%s)

@@ -4,6 +4,8 @@
 
 #include <catch2/catch.hpp>
 
+#include <fstream>
+#include <iterator>
 #include <string>
 
 using Catch::Matchers::Contains;
@@ -55,4 +57,32 @@ TEST_CASE("fuzz defect 2: a non-ASCII character outside strings and comments ('2
   }
   CHECK_THAT(message_of("name = \"d\xc3\xa9j\xc3\xa0 vu \xc2\xb0\" # \xc2\xb0 in a comment\n"),
              !Contains("non-ASCII"));
+}
+
+TEST_CASE("fuzz defect 3 (toml_parse_value_assert): a '}' where an array expects a value ('[[}') "
+          "is refused, not undefined behaviour in toml++",
+          "[fuzz][scene_file]") {
+  // libFuzzer's third crash (artifact crash-2a7120e0, kept whole in
+  // tests/fuzz/regressions/toml_parse_value_assert.toml: "points_m = [[}}}..."): toml++ 3.3's
+  // parse_array() hands a '}' to parse_value(), which asserts it is not a value terminator
+  // (TOML_ASSERT_ASSUME: undefined behaviour under NDEBUG). The reader now refuses a '}' whose
+  // innermost open bracket is an array's '['.
+  const std::string artifact =
+      std::string(FDEM_SOURCE_DIR) + "/tests/fuzz/regressions/toml_parse_value_assert.toml";
+  std::ifstream in(artifact, std::ios::binary);
+  REQUIRE(in);
+  const std::string crash((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  CHECK_THAT(message_of(crash), Contains("case.toml:8:14:") && Contains("'}' inside an array"));
+  for (const std::string& line :
+       {std::string("a = [[}"), std::string("a = [}"), std::string("a = [1, }"),
+        std::string("a = [[1, 2], }]"), std::string("a = [{b = 1}, [}]]"),
+        std::string("a = { b = [1 } }")}) {
+    INFO("line " << line);
+    CHECK_THAT(message_of("name = \"x\"\n" + line + "\n"),
+               Contains("case.toml:2:") && Contains("'}' inside an array"));
+  }
+  // Braces that close inline tables, also inside arrays, and braces in strings and comments are
+  // TOML; they reach toml++ (which parses or refuses the rest on its own terms).
+  CHECK_THAT(message_of("name = \"x\"\na = [{b = 1}, {c = [2]}] # [}\nd = \"[}\"\n"),
+             !Contains("'}' inside an array"));
 }

@@ -374,17 +374,18 @@ private:
 
 namespace detail {
 
-/// Refuses, before toml++ 3.3 sees them, two inputs on which it has undefined behaviour (found by
-/// libFuzzer, scripts/fuzz_scene.sh): a table header whose first character cannot start a key
-/// ("[@]", "[=]", "[.a]", "[\x01]": TOML_ASSERT_ASSUME in parse_key), and a non-ASCII character
-/// outside strings and comments ("20°", U+0222: TOML_UNREACHABLE in its whitespace table). TOML
-/// allows neither. Table headers are the lines that open with '[' outside any string, comment,
-/// array or inline table; the rest of the syntax is toml++'s to check.
+/// Refuses, before toml++ 3.3 sees them, three inputs on which it has undefined behaviour (found
+/// by libFuzzer, scripts/fuzz_scene.sh): a table header whose first character cannot start a key
+/// ("[@]", "[=]", "[.a]", "[\x01]": TOML_ASSERT_ASSUME in parse_key), a non-ASCII character
+/// outside strings and comments ("20°", U+0222: TOML_UNREACHABLE in its whitespace table), and a
+/// '}' where an array expects a value ("[[}": TOML_ASSERT_ASSUME in parse_value). TOML allows
+/// none. Table headers are the lines that open with '[' outside any string, comment, array or
+/// inline table; the rest of the syntax is toml++'s to check.
 inline void check_toml_text(std::string_view text, const std::string& source_name) {
   const std::size_t n = text.size();
   long line = 1;
   std::size_t line_start = 0;
-  int depth = 0; // open '[' / '{' of values
+  std::string open; // the values' unclosed '[' and '{', innermost last
   bool at_line_start = true, header = false;
   auto bare = [](char c) {
     return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_' ||
@@ -438,7 +439,7 @@ inline void check_toml_text(std::string_view text, const std::string& source_nam
       at_line_start = false;
       continue;
     }
-    if (at_line_start && depth == 0 && c == '[') {
+    if (at_line_start && open.empty() && c == '[') {
       std::size_t j = i + 1;
       if (j < n && text[j] == '[') ++j;
       while (j < n && (text[j] == ' ' || text[j] == '\t'))
@@ -450,8 +451,10 @@ inline void check_toml_text(std::string_view text, const std::string& source_nam
     }
     at_line_start = false;
     if (header) continue; // a header's brackets are not a value's
-    if (c == '[' || c == '{') ++depth;
-    if ((c == ']' || c == '}') && depth > 0) --depth;
+    if (c == '}' && !open.empty() && open.back() == '[')
+      refuse(i, "'}' inside an array (an array holds values separated by ',' and ends with ']')");
+    if (c == '[' || c == '{') open.push_back(c);
+    if ((c == ']' || c == '}') && !open.empty()) open.pop_back();
   }
 }
 
