@@ -1,10 +1,14 @@
-// The critical-depth search that the checkpoint tests interrupt and resume (shared by the test
-// and its child program, checkpoint_child.cpp): a small plane-strain slope whose weak set 1
-// fails a few stages in, so the search runs coarse stages and a bisection.
+// The critical-depth and factor-of-safety searches that the checkpoint tests interrupt and
+// resume (shared by the test and its child program, checkpoint_child.cpp): a small plane-strain
+// slope whose weak set 1 fails a few stages in, so the search runs coarse stages and a
+// bisection, and a block on an incline whose strength reduction brackets F in a dozen trials.
 #pragma once
+
+#include "core_scenes.hpp"
 
 #include <fdem/fdem.hpp>
 
+#include <atomic>
 #include <chrono>
 #include <cstdint>
 #include <cstdio>
@@ -18,20 +22,18 @@ namespace checkpoint_scene {
 
 using inner_stepper = fdem::dynamic_relaxation<fdem::mohr_coulomb_law, fdem::local_damping>;
 
-/// The search's stepper, slowed down by `pause` per call of do_steps (20 steps) in the child, so
-/// that every stage lasts long enough for the test to kill the child inside the next one on a
-/// loaded machine; the pause changes no result.
-struct stepper {
-  using law_type = inner_stepper::law_type;
-  using damping_type = inner_stepper::damping_type;
-  inner_stepper inner{};
+/// The searches' stepper, slowed down by `pause` per call of do_steps (20 steps) in the child,
+/// so that every stage or trial lasts long enough for the test to kill the child inside the next
+/// one on a loaded machine; the pause changes no result. Its law and damping are the inner
+/// stepper's (a checkpoint records their settings).
+struct stepper : inner_stepper {
   std::chrono::microseconds pause{0};
-  void reset() { inner.reset(); }
-  const std::vector<double>& diagnostics() const { return inner.diagnostics(); }
+  std::atomic<long>* calls = nullptr; ///< counts the calls of do_steps when set (copies too)
   template <class Model, class Hook = fdem::no_hook>
   void do_steps(Model& m, double dt, long n, Hook&& hook = {}, bool diagnose = false) {
+    if (calls) ++*calls;
     if (pause.count() > 0) std::this_thread::sleep_for(pause);
-    inner.do_steps(m, dt, n, std::forward<Hook>(hook), diagnose);
+    inner_stepper::do_steps(m, dt, n, std::forward<Hook>(hook), diagnose);
   }
 };
 using slope = fdem::slope_model<fdem::plane_strain>;
@@ -54,6 +56,28 @@ inline fdem::critical_depth_options options(const std::string& checkpoint = {}) 
   fdem::critical_depth_options o;
   o.step = 1.0;
   o.resolution = 0.125;
+  o.checkpoint = checkpoint;
+  return o;
+}
+
+/// A 2 m x 1 m block on a fixed base tilted by 25 deg (phi 30 deg, c = sigma_t = 5 kPa,
+/// F = 1.69 by the closed form of test_factor_of_safety), relaxed under gravity.
+inline fdem::model<fdem::plane_strain> incline() {
+  using namespace core_scenes;
+  fdem::model<fdem::plane_strain> m(block_on_base_2d(2.0, 1.0), {joint(fdem::deg(30), 5e3, 5e3)},
+                                    density);
+  m.fix(0);
+  m.set_gravity(tilted_gravity(fdem::deg(25)));
+  inner_stepper st;
+  fdem::relax(st, m);
+  return m;
+}
+
+/// Strength reduction bracketed to 0.02, one trial per round.
+inline fdem::fos_options fos_options(const std::string& checkpoint = {}) {
+  fdem::fos_options o;
+  o.tolerance = 0.02;
+  o.trials_per_round = 1;
   o.checkpoint = checkpoint;
   return o;
 }
@@ -86,6 +110,25 @@ inline std::string describe(const fdem::critical_depth_result& r, const slope& s
   fdem::io::put_state(w, sm.model.save());
   os << "state " << std::hex << fdem::io::fnv1a(w.bytes().data(), w.bytes().size()) << " bytes "
      << std::dec << w.bytes().size() << "\n";
+  return os.str();
+}
+
+/// Everything a strength-reduction search returns except wall times, as exact text.
+inline std::string describe(const fdem::fos_result& r) {
+  std::ostringstream os;
+  os << std::hexfloat << "found " << r.found << " fos " << r.fos << " [" << r.stable_factor << ", "
+     << r.failed_factor << "] trials " << r.trials << " rounds " << r.rounds << " steps " << r.steps
+     << " reason " << r.reason << "\n";
+  for (const auto& t : r.history)
+    os << "trial " << t.factor << " round " << t.round << " " << fdem::to_string(t.verdict)
+       << " steps " << t.steps << " dmax " << t.max_displacement << " (" << t.reason << ")\n";
+  os << "failure moving";
+  for (int b : r.failure.moving_blocks)
+    os << ' ' << b;
+  os << " slipping";
+  for (const auto& p : r.failure.slipping_points)
+    os << ' ' << p.contact << ':' << p.point;
+  os << " ratio " << r.failure.ratio << " ke " << r.failure.kinetic_energy << "\n";
   return os.str();
 }
 

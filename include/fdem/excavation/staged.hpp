@@ -13,10 +13,8 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
-#include <cstring>
 #include <string>
 #include <type_traits>
-#include <typeinfo>
 #include <utility>
 #include <vector>
 
@@ -172,13 +170,11 @@ stage_region stage_region_at(const scene_model<Space, T>& sm, const critical_dep
   return excavation_region(sm.scene, depth);
 }
 
-/// A critical-depth search's identity for its checkpoint: the model (io::fingerprint, state
+/// A critical-depth search's model for its checkpoint: the model (io::fingerprint, state
 /// included), what the excavation removes (the blocks in the region at 65 depths from 0 to the
-/// deepest stage), every search and relaxation setting except the checkpoint path, and the
-/// stepper type.
+/// deepest stage) and the blocks' section centroids.
 template <class SM>
-std::uint64_t search_fingerprint(const SM& sm, const critical_depth_options& o,
-                                 const char* stepper_type) {
+std::uint64_t search_fingerprint(const SM& sm, const critical_depth_options& o) {
   std::uint64_t h = io::fingerprint(sm.model);
   auto mix = [&h](const auto& v) { h = io::fnv1a(&v, sizeof(v), h); };
   const double deepest = deepest_stage(sm, o);
@@ -188,23 +184,29 @@ std::uint64_t search_fingerprint(const SM& sm, const critical_depth_options& o,
     for (std::size_t b = 0; b < sm.section_centroid.size(); ++b)
       if (region.contains(sm.section_centroid[b])) mix(b);
   }
-  mix(o.procedure.kind);
-  for (double v : {o.procedure.final_depth, o.step, o.resolution, o.max_depth})
-    mix(v);
-  mix(o.monitor);
-  mix(o.refine);
-  mix(o.march_back);
-  const relax_options& r = o.relax;
-  for (double v : {r.tolerance, r.kinetic_tolerance, r.failure_distance, r.time_step,
-                   r.time_step_factor, r.reference_force, r.moving_fraction})
-    mix(v);
-  for (long v :
-       {r.max_steps, static_cast<long>(r.check_interval), static_cast<long>(r.confirmations),
-        static_cast<long>(r.energy_windows), r.energy_window_steps})
-    mix(v);
   for (const auto& c : sm.section_centroid)
     mix(c);
-  return io::fnv1a(stepper_type, std::strlen(stepper_type), h);
+  return h;
+}
+
+/// A critical-depth search's settings for its checkpoint: every search and relaxation setting
+/// except the checkpoint path, then the stepper's (io::add_settings).
+template <class Stepper>
+io::run_settings search_settings(const critical_depth_options& o, const Stepper& st) {
+  io::run_settings s;
+  s.add("search.procedure", o.procedure.kind == excavation_procedure::horizontal_layer
+                                ? "horizontal_layer"
+                                : "vertical_column");
+  s.add("search.final_depth", o.procedure.final_depth);
+  s.add("search.step", o.step);
+  s.add("search.resolution", o.resolution);
+  s.add("search.max_depth", o.max_depth);
+  s.add("search.monitor", o.monitor);
+  s.add("search.refine", o.refine == critical_depth_options::march ? "march" : "bisect");
+  s.add("search.march_back", o.march_back);
+  io::add_settings(s, "relax.", o.relax);
+  io::add_settings(s, st);
+  return s;
 }
 
 inline void put_result(io::byte_writer& w, const critical_depth_result& r) {
@@ -290,8 +292,9 @@ critical_depth_result find_critical_depth(SM& sm, Stepper& st,
   // Where the search stands after its last finished stage: a checkpoint resumes there.
   enum phase_type : int { coarse, coarse_done, marching, march_done, bisecting, finished };
   phase_type phase = coarse;
-  const std::uint64_t print =
-      opt.checkpoint.empty() ? 0 : detail::search_fingerprint(sm, opt, typeid(Stepper).name());
+  const std::uint64_t print = opt.checkpoint.empty() ? 0 : detail::search_fingerprint(sm, opt);
+  const io::run_settings settings =
+      opt.checkpoint.empty() ? io::run_settings{} : detail::search_settings(opt, st);
   auto finish = [&]() {
     res.wall_seconds =
         wall_before + std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -313,11 +316,12 @@ critical_depth_result find_critical_depth(SM& sm, Stepper& st,
       w.put(depth);
       io::put_state(w, state);
     }
-    io::write_checkpoint(opt.checkpoint, "critical_depth", print, w.bytes());
+    io::write_checkpoint(opt.checkpoint, "critical_depth", settings, print, w.bytes());
   };
   bool resumed = false;
   if (!opt.checkpoint.empty())
-    if (const auto payload = io::read_checkpoint(opt.checkpoint, "critical_depth", print)) {
+    if (const auto payload =
+            io::read_checkpoint(opt.checkpoint, "critical_depth", settings, print)) {
       io::byte_reader r(*payload, opt.checkpoint);
       const int p = r.get<int>();
       if (p < coarse || p > finished) r.corrupt();

@@ -1,9 +1,9 @@
-// Checkpoint files of long runs: a versioned header, the fingerprint of the model and settings
-// the run belongs to, a binary payload and a checksum, written atomically (atomic_file.hpp) so
-// that a run killed at any instant leaves either the previous checkpoint or the new one. Loading
-// refuses a file of another version, kind, model or machine word layout with a message naming
-// the file and what differs. Payloads are native-endian: a checkpoint resumes on the machine
-// type that wrote it.
+// Checkpoint files of long runs: a versioned header, the run's settings (as text), the
+// fingerprint of the model the run belongs to, a binary payload and a checksum, written
+// atomically (atomic_file.hpp) so that a run killed at any instant leaves either the previous
+// checkpoint or the new one. Loading refuses a file of another version, kind, setting, model or
+// machine word layout with a message naming the file and what differs. Payloads are
+// native-endian: a checkpoint resumes on the machine type that wrote it.
 #pragma once
 
 #include "fdem/detail/require.hpp"
@@ -11,6 +11,7 @@
 #include "fdem/io/atomic_file.hpp"
 #include "fdem/model/model.hpp"
 
+#include <charconv>
 #include <cstdint>
 #include <cstring>
 #include <fstream>
@@ -18,12 +19,14 @@
 #include <sstream>
 #include <string>
 #include <type_traits>
+#include <typeinfo>
+#include <utility>
 #include <vector>
 
 namespace fdem::io {
 
 /// Version of the checkpoint layout; a file of another version is refused.
-constexpr std::uint32_t checkpoint_version = 1;
+constexpr std::uint32_t checkpoint_version = 2;
 
 /// 64-bit FNV-1a over bytes, continuing from `h`.
 inline std::uint64_t fnv1a(const void* data, std::size_t n,
@@ -98,6 +101,76 @@ private:
   std::size_t pos_ = 0;
 };
 
+/// The settings a run was started with, by name, their values as text that reads back exactly
+/// ("0.1", "200000", "local"): a checkpoint stores them and one written with other settings is
+/// refused, naming the first setting that differs and both values.
+class run_settings {
+public:
+  void add(const std::string& name, const std::string& value) { items_.emplace_back(name, value); }
+  void add(const std::string& name, const char* value) { add(name, std::string(value)); }
+  void add(const std::string& name, double value) {
+    char buf[32];
+    const auto r = std::to_chars(buf, buf + sizeof buf, value);
+    add(name, std::string(buf, r.ptr));
+  }
+  void add(const std::string& name, long value) { add(name, std::to_string(value)); }
+  void add(const std::string& name, int value) { add(name, std::to_string(value)); }
+  void add(const std::string& name, bool value) { add(name, value ? "true" : "false"); }
+  const std::vector<std::pair<std::string, std::string>>& items() const { return items_; }
+
+private:
+  std::vector<std::pair<std::string, std::string>> items_;
+};
+
+/// Adds a relaxation's settings as "<prefix>tolerance", "<prefix>time_step", ...
+inline void add_settings(run_settings& s, const std::string& prefix, const relax_options& r) {
+  s.add(prefix + "tolerance", r.tolerance);
+  s.add(prefix + "kinetic_tolerance", r.kinetic_tolerance);
+  s.add(prefix + "max_steps", r.max_steps);
+  s.add(prefix + "check_interval", r.check_interval);
+  s.add(prefix + "confirmations", r.confirmations);
+  s.add(prefix + "failure_distance", r.failure_distance);
+  s.add(prefix + "time_step", r.time_step);
+  s.add(prefix + "time_step_factor", r.time_step_factor);
+  s.add(prefix + "energy_windows", r.energy_windows);
+  s.add(prefix + "energy_window_steps", r.energy_window_steps);
+  s.add(prefix + "reference_force", r.reference_force);
+  s.add(prefix + "moving_fraction", r.moving_fraction);
+}
+
+namespace detail {
+template <class S, class = void> struct has_law_and_damping : std::false_type {};
+template <class S>
+struct has_law_and_damping<S, std::void_t<decltype(std::declval<const S&>().law),
+                                          decltype(std::declval<const S&>().damping)>>
+    : std::true_type {};
+template <class D, class = void> struct has_alpha : std::false_type {};
+template <class D> struct has_alpha<D, std::void_t<decltype(D::alpha)>> : std::true_type {};
+template <class D, class = void> struct has_mass_coefficient : std::false_type {};
+template <class D>
+struct has_mass_coefficient<D, std::void_t<decltype(D::mass_coefficient)>> : std::true_type {};
+template <class D, class = void> struct has_beta : std::false_type {};
+template <class D> struct has_beta<D, std::void_t<decltype(D::beta)>> : std::true_type {};
+} // namespace detail
+
+/// Adds a stepper's settings: its damping policy and coefficients (local_damping's alpha,
+/// viscous_damping's mass coefficient), the contact law's dashpot beta, and last its type (law,
+/// damping and slots by their mangled names). The instruction set and the thread count are left
+/// out: every choice gives bitwise the same steps.
+template <class Stepper> void add_settings(run_settings& s, const Stepper& st) {
+  if constexpr (detail::has_law_and_damping<Stepper>::value) {
+    using damping = std::decay_t<decltype(st.damping)>;
+    using law_damping = std::decay_t<decltype(st.law.damping)>;
+    s.add("damping", damping::name);
+    if constexpr (detail::has_alpha<damping>::value) s.add("damping.alpha", st.damping.alpha);
+    if constexpr (detail::has_mass_coefficient<damping>::value)
+      s.add("damping.mass_coefficient", st.damping.mass_coefficient);
+    if constexpr (detail::has_beta<law_damping>::value)
+      s.add("contact_damping.beta", st.law.damping.beta);
+  }
+  s.add("stepper type", typeid(Stepper).name());
+}
+
 namespace detail {
 constexpr char checkpoint_magic[8] = {'F', 'D', 'E', 'M', 'C', 'K', 'P', 'T'};
 
@@ -110,16 +183,22 @@ inline std::uint32_t layout_tag() {
 }
 } // namespace detail
 
-/// Writes a checkpoint of `kind` (a run type, e.g. "critical_depth") for the model and settings
-/// with `fingerprint` atomically to `path`.
+/// Writes a checkpoint of `kind` (a run type, e.g. "critical_depth") for the run with
+/// `settings` on the model with `fingerprint` atomically to `path`.
 inline void write_checkpoint(const std::string& path, const std::string& kind,
-                             std::uint64_t fingerprint, const std::string& payload) {
+                             const run_settings& settings, std::uint64_t fingerprint,
+                             const std::string& payload) {
   byte_writer w;
   for (char c : detail::checkpoint_magic)
     w.put(c);
   w.put(checkpoint_version);
   w.put(detail::layout_tag());
   w.put(kind);
+  w.put<std::uint64_t>(settings.items().size());
+  for (const auto& [name, value] : settings.items()) {
+    w.put(name);
+    w.put(value);
+  }
   w.put(fingerprint);
   w.put(payload);
   w.put(fnv1a(payload.data(), payload.size()));
@@ -128,8 +207,10 @@ inline void write_checkpoint(const std::string& path, const std::string& kind,
 
 /// The payload of the checkpoint at `path`, or nothing when there is no file. Throws
 /// invalid_parameter, naming the file and what differs, for a checkpoint of another version,
-/// kind or fingerprint (another model, scene or settings), and io_error for a damaged one.
+/// kind, setting (the first that differs, with both values) or fingerprint (another model or
+/// scene), and io_error for a damaged one.
 inline std::optional<std::string> read_checkpoint(const std::string& path, const std::string& kind,
+                                                  const run_settings& settings,
                                                   std::uint64_t fingerprint) {
   std::ifstream in(path, std::ios::binary);
   if (!in) return std::nullopt;
@@ -153,10 +234,28 @@ inline std::optional<std::string> read_checkpoint(const std::string& path, const
     refuse("was written on a machine with another word size or byte order");
   const std::string file_kind = r.get_string();
   if (file_kind != kind) refuse("is a '" + file_kind + "' checkpoint, not a '" + kind + "' one");
+  const auto n_settings = r.get<std::uint64_t>();
+  if (n_settings > bytes.size()) r.corrupt();
+  std::vector<std::pair<std::string, std::string>> file_settings(n_settings);
+  for (auto& [name, value] : file_settings) {
+    name = r.get_string();
+    value = r.get_string();
+  }
+  for (std::size_t k = 0; k < settings.items().size(); ++k) {
+    const auto& [name, value] = settings.items()[k];
+    if (k >= file_settings.size() || file_settings[k].first != name)
+      refuse("was written by a run without the setting " + name);
+    if (file_settings[k].second != value)
+      refuse("was written with " + name + " = " + file_settings[k].second + ", this run has " +
+             name + " = " + value);
+  }
+  if (file_settings.size() != settings.items().size())
+    refuse("was written by a run with the setting " + file_settings[settings.items().size()].first +
+           ", which this run does not have");
   const auto file_print = r.get<std::uint64_t>();
   if (file_print != fingerprint) {
     std::ostringstream os;
-    os << std::hex << "belongs to another model, scene or settings (fingerprint " << file_print
+    os << std::hex << "belongs to another model or scene (fingerprint " << file_print
        << ", this run's " << fingerprint << ")";
     refuse(os.str());
   }

@@ -1,11 +1,13 @@
 // Factor of safety by strength reduction (as 3DEC, UDEC and FLAC compute it): from one
 // equilibrium state, trials with the strengths divided by F (c / F, tan(phi) / F and, by
 // default, sigma_t / F), each restarting from the same state, until the F at which the model just
-// fails is bracketed to a tolerance. The model's own materials are never changed for good.
+// fails is bracketed to a tolerance. The model's own materials are never changed for good. With
+// a checkpoint file every finished trial is kept, and a killed search resumes after it.
 #pragma once
 
 #include "fdem/detail/require.hpp"
 #include "fdem/integrate/relax.hpp"
+#include "fdem/io/checkpoint_file.hpp"
 #include "fdem/model/model.hpp"
 #include "fdem/parallel/openmp.hpp"
 #include "fdem/sweep/sweep.hpp"
@@ -13,8 +15,10 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <exception>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace fdem {
@@ -42,6 +46,12 @@ struct fos_options {
   /// stepping serially; inside: one after the other with every thread in the stepper; automatic:
   /// across when a round has at least as many trials as there are threads.
   sweep::parallelism parallel = sweep::parallelism::automatic;
+  /// Checkpoint file ("" = none): every finished trial is written to it atomically. A search
+  /// started with an existing checkpoint of the same model, state, settings and stepper resumes
+  /// after its last finished trial, bitwise as if never interrupted (only wall times differ; the
+  /// thread count and `parallel` may differ), and one of another search is refused naming what
+  /// differs. A finished search's checkpoint returns its result at once.
+  std::string checkpoint;
 
   void validate() const {
     detail::require(std::isfinite(tolerance) && tolerance > 0, "fos_options.tolerance", tolerance,
@@ -120,6 +130,28 @@ private:
   std::vector<joint_material> saved_;
 };
 
+/// A strength-reduction search's settings for its checkpoint: every fos and relaxation setting
+/// except the checkpoint path and the parallelism (neither changes a trial), then the stepper's.
+template <class Stepper>
+io::run_settings fos_settings(const fos_options& o, const std::vector<int>& reduced,
+                              const Stepper& st) {
+  io::run_settings s;
+  s.add("fos.tolerance", o.tolerance);
+  s.add("fos.start", o.start);
+  s.add("fos.expansion", o.expansion);
+  s.add("fos.max_factor", o.max_factor);
+  s.add("fos.min_factor", o.min_factor);
+  s.add("fos.trials_per_round", o.trials_per_round);
+  s.add("fos.reduce_tensile", o.reduce_tensile);
+  std::string materials;
+  for (const int k : reduced)
+    materials += (materials.empty() ? "" : ",") + std::to_string(k);
+  s.add("fos.materials", materials);
+  io::add_settings(s, "relax.", o.relax);
+  io::add_settings(s, st);
+  return s;
+}
+
 /// One trial on `m`: the state, the reduced strengths on top of `base`, a fresh stage, relax.
 template <class Model, class Stepper>
 relax_result fos_trial_run(Model& m, Stepper stepper,
@@ -168,6 +200,68 @@ fos_result factor_of_safety(model<Space, T>& m, const Stepper& stepper,
   res.mode = sweep::choose_parallelism(opt.parallel, k, threads);
   if (threads < 2) res.mode = sweep::parallelism::inside_points;
   detail::material_guard<model<Space, T>> guard(m, state);
+
+  // The checkpoint: the trials finished so far, by factor. The search is replayed from the
+  // start and takes a finished trial's result from it instead of relaxing again; its factors
+  // are computed the same way, so they match bitwise.
+  std::vector<std::pair<double, relax_result>> done_trials;
+  double wall_before = 0;
+  io::run_settings settings;
+  std::uint64_t print = 0;
+  if (!opt.checkpoint.empty()) {
+    settings = detail::fos_settings(opt, reduced, stepper);
+    m.restore(state);
+    print = io::fingerprint(m);
+    if (const auto payload =
+            io::read_checkpoint(opt.checkpoint, "factor_of_safety", settings, print)) {
+      io::byte_reader r(*payload, opt.checkpoint);
+      wall_before = r.get<double>();
+      done_trials.resize(r.get<std::uint64_t>());
+      for (auto& [factor, relaxed] : done_trials) {
+        factor = r.get<double>();
+        relaxed = io::get_relax(r);
+      }
+      if (!r.done()) r.corrupt();
+    }
+  }
+  auto elapsed = [&]() {
+    return wall_before +
+           std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  };
+  // Records a trial just run and rewrites the checkpoint (one thread at a time).
+  auto keep = [&](double factor, const relax_result& r) {
+    if (opt.checkpoint.empty()) return;
+    done_trials.emplace_back(factor, r);
+    io::byte_writer w;
+    w.put(elapsed());
+    w.put<std::uint64_t>(done_trials.size());
+    for (const auto& [f, relaxed] : done_trials) {
+      w.put(f);
+      io::put_relax(w, relaxed);
+    }
+    io::write_checkpoint(opt.checkpoint, "factor_of_safety", settings, print, w.bytes());
+  };
+  auto keep_noexcept = [&](double factor, const relax_result& r) -> std::exception_ptr {
+    try {
+      keep(factor, r);
+    } catch (...) {
+      return std::current_exception(); // never out of a critical section
+    }
+    return nullptr;
+  };
+  // The trials of `factors` not in the checkpoint, with the others' results put in `out`.
+  auto to_run = [&](const std::vector<double>& factors, std::vector<relax_result>& out) {
+    std::vector<std::size_t> pending;
+    for (std::size_t q = 0; q < factors.size(); ++q) {
+      const auto it = std::find_if(done_trials.begin(), done_trials.end(),
+                                   [&](const auto& f) { return f.first == factors[q]; });
+      if (it != done_trials.end())
+        out[q] = it->second;
+      else
+        pending.push_back(q);
+    }
+    return pending;
+  };
   // Across: one model copy per thread (made once), each trial stepping on one thread.
   std::vector<model<Space, T>> copies;
   if (res.mode == sweep::parallelism::across_points)
@@ -178,13 +272,14 @@ fos_result factor_of_safety(model<Space, T>& m, const Stepper& stepper,
   auto round = [&](const std::vector<double>& factors) {
     ++res.rounds;
     std::vector<relax_result> out(factors.size());
+    const std::vector<std::size_t> pending = to_run(factors, out);
     std::vector<std::exception_ptr> errors(factors.size());
     if (res.mode == sweep::parallelism::across_points) {
-      const long n = static_cast<long>(factors.size());
+      const long n = static_cast<long>(pending.size());
       const int team = static_cast<int>(copies.size());
       FDEM_OMP(parallel for schedule(dynamic, 1) num_threads(team))
       for (long i = 0; i < n; ++i) {
-        const auto q = static_cast<std::size_t>(i);
+        const auto q = pending[static_cast<std::size_t>(i)];
         parallel::set_threads(1); // the copy steps on this thread only (no nested team)
         try {
           out[q] = detail::fos_trial_run(copies[static_cast<std::size_t>(parallel::thread_id())],
@@ -192,12 +287,18 @@ fos_result factor_of_safety(model<Space, T>& m, const Stepper& stepper,
         } catch (...) {
           errors[q] = std::current_exception(); // never out of the parallel region
         }
+        if (!errors[q]) {
+          FDEM_OMP(critical(fdem_fos_checkpoint))
+          errors[q] = keep_noexcept(factors[q], out[q]);
+        }
       }
       for (const auto& e : errors)
         if (e) std::rethrow_exception(e);
     } else {
-      for (std::size_t q = 0; q < factors.size(); ++q)
+      for (const std::size_t q : pending) {
         out[q] = detail::fos_trial_run(m, stepper, state, base, reduced, factors[q], opt);
+        keep(factors[q], out[q]);
+      }
     }
     for (std::size_t q = 0; q < factors.size(); ++q) {
       const auto& r = out[q];
@@ -231,7 +332,7 @@ fos_result factor_of_safety(model<Space, T>& m, const Stepper& stepper,
     res.found = !std::isnan(lo) && !std::isnan(hi);
     if (res.found) res.fos = 0.5 * (lo + hi);
     res.reason = why;
-    res.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    res.wall_seconds = elapsed();
     return res;
   };
 
