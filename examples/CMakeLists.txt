@@ -35,7 +35,8 @@ fdem_add_example(table4 table4.cpp)
 # The target is fdem_runner (fdem is the library's); the program is `fdem`, installed in bin/.
 if(tomlplusplus_FOUND)
   fdem_add_example(fdem_runner runner/main.cpp runner/cmd_check.cpp runner/cmd_run.cpp
-                   runner/cmd_critical_depth.cpp runner/cmd_tilt.cpp runner/cmd_fos.cpp)
+                   runner/cmd_critical_depth.cpp runner/cmd_tilt.cpp runner/cmd_fos.cpp
+                   runner/cmd_probability.cpp)
   target_link_libraries(fdem_runner PRIVATE tomlplusplus::tomlplusplus)
   set_target_properties(fdem_runner PROPERTIES OUTPUT_NAME fdem)
   install(TARGETS fdem_runner RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
@@ -158,5 +159,42 @@ if(FDEM_BUILD_TESTS)
       fos ${test_scenes}/bad_fos_range.toml)
     fdem_runner_test(fos.bad_stage 2 "--stage 99 is beyond the plan"
       fos ${test_scenes}/small_slope.toml --stage 99)
+    # probability: 4 realisations of the small slope (seconds); a rerun resumes all 4; bad
+    # [uncertainty] tables and a bad --shard are refused before anything is written.
+    set(prob "${CMAKE_CURRENT_BINARY_DIR}/runner_tests/probability.small_slope")
+    set(FDEM_RUNNER_TEST_EXTRA "-DEXPECT_STDOUT=4 realisations \\(0 resumed, 4 computed\\), median DEM Ds"
+        "-DCREATED=${prob}/probability_points.csv\;${prob}/probability_fragility.csv\;${prob}/probability.json")
+    fdem_runner_test(probability.small_slope 0 "" probability
+      ${test_scenes}/small_slope_probability.toml --fresh --quiet)
+    set(FDEM_RUNNER_TEST_EXTRA "-DEXPECT_STDOUT=4 realisations \\(4 resumed, 0 computed\\)")
+    add_test(NAME runner.probability.resume
+      COMMAND ${CMAKE_COMMAND} "-DCOMMAND=$<TARGET_FILE:fdem_runner>;probability;${test_scenes}/small_slope_probability.toml;--quiet;--out;${prob}"
+              -DEXPECT_RC=0 -DEXPECT_STDERR= ${FDEM_RUNNER_TEST_EXTRA}
+              -P ${PROJECT_SOURCE_DIR}/tests/cli/expect_exit.cmake)
+    set_tests_properties(runner.probability.resume PROPERTIES DEPENDS runner.probability.small_slope)
+    # Realisation i is the same on any thread count: one thread (points in turn) writes the file
+    # that the default run (points across the threads) wrote, byte for byte.
+    set(FDEM_RUNNER_TEST_EXTRA "")
+    fdem_runner_test(probability.threads1 0 "" probability
+      ${test_scenes}/small_slope_probability.toml --fresh --quiet --threads 1)
+    add_test(NAME runner.probability.same_file
+      COMMAND ${CMAKE_COMMAND} -E compare_files ${prob}/probability_points.csv
+              ${CMAKE_CURRENT_BINARY_DIR}/runner_tests/probability.threads1/probability_points.csv)
+    set_tests_properties(runner.probability.same_file PROPERTIES
+      DEPENDS "runner.probability.small_slope;runner.probability.threads1")
+    fdem_runner_test(probability.bad_range 2
+      "bad_uncertainty_range.toml:37:10: uncertainty.friction.hi_deg = 95 is invalid: must be in \\[0, 90\\) deg"
+      probability ${test_scenes}/bad_uncertainty_range.toml)
+    fdem_runner_test(probability.bad_typo 2
+      "unknown key 'lo_mpaa' in \\[uncertainty.cohesion\\] \\(did you mean 'lo_mpa'\\?\\)"
+      probability ${test_scenes}/bad_uncertainty_typo.toml)
+    fdem_runner_test(probability.bad_set 2
+      "uncertainty.offset_sets\\[2\\] = 4 is invalid: must be a set number \\(an integer in \\[1, 3\\]\\)"
+      probability ${test_scenes}/bad_uncertainty_set.toml)
+    fdem_runner_test(probability.bad_spread 2
+      "\\[uncertainty.cohesion\\]: give exactly one of stdev_mpa and cov"
+      probability ${test_scenes}/bad_uncertainty_spread.toml)
+    fdem_runner_test(probability.bad_shard 2 "--shard = 3/2 is invalid"
+      probability ${test_scenes}/small_slope_probability.toml --shard 3/2)
   endif()
 endif()

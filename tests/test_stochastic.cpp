@@ -9,6 +9,7 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <cstdint>
 #include <vector>
 
 using namespace fdem;
@@ -251,6 +252,34 @@ TEST_CASE("the LEM fragility of sampled inputs follows its closed form (Eq. 9)")
     CHECK(p.lo <= exact);
     CHECK(exact <= p.hi);
   }
+}
+
+TEST_CASE("the order-statistic band of a median: its ranks and its coverage") {
+  // n = 200, q = 0.5: n q -+ 1.96 sqrt(50) = 100 -+ 13.86, so ranks 86 and 114 (1-based).
+  std::vector<double> ds;
+  for (int i = 200; i >= 1; --i)
+    ds.push_back(i);
+  const auto band = quantile_band(ds, 0.5);
+  CHECK(band.first == 86);
+  CHECK(band.second == 114);
+  ds.back() = NAN; // the shallowest (1 m) never failed: it counts as the deepest
+  CHECK(quantile_band(ds, 0.5).second == 115);
+  // Coverage: over 2000 studies of 100 uniforms, the band holds the true median 0.5 in about
+  // 95 % of them (the normal approximation of the binomial rounds outward: 95-97 % here); the
+  // binomial error of 2000 studies is 0.5 %, so [0.93, 0.98] is four of its standard errors.
+  int covered = 0;
+  const int studies = 2000;
+  for (int k = 0; k < studies; ++k) {
+    std::vector<double> x;
+    for (std::uint64_t i = 0; i < 100; ++i)
+      x.push_back(uniform01(17, static_cast<std::uint64_t>(k) * 100 + i, 0));
+    const auto b = quantile_band(x, 0.5);
+    covered += b.first <= 0.5 && 0.5 <= b.second;
+  }
+  const double coverage = static_cast<double>(covered) / studies;
+  CHECK(coverage >= 0.93);
+  CHECK(coverage <= 0.98);
+  CHECK_THROWS_WITH(quantile_band(ds, 1.0), Contains("quantile_band q"));
 }
 
 TEST_CASE("bad uncertain inputs are refused with the key and the value") {

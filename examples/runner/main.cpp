@@ -1,9 +1,11 @@
-// fdem: the scene-file runner. `fdem check|run|critical-depth SCENE [--out DIR] [--threads N]
-// [--quiet] [--vtk]`; docs/SCENES.md describes scene files, the README what each writes.
-// Exit codes: 0 an answer, 1 the model did not reach one, 2 bad input (nothing written).
+// fdem: the scene-file runner. `fdem check|run|critical-depth|fos|tilt|probability SCENE
+// [--out DIR] [--threads N] [--quiet] [--vtk]`; docs/SCENES.md describes scene files, the README
+// what each writes. Exit codes: 0 an answer, 1 the model did not reach one, 2 bad input (nothing
+// written).
 #include "cmd_check.hpp"
 #include "cmd_critical_depth.hpp"
 #include "cmd_fos.hpp"
+#include "cmd_probability.hpp"
 #include "cmd_run.hpp"
 #include "cmd_tilt.hpp"
 
@@ -24,6 +26,7 @@ int main(int argc, char** argv) {
   runner::add_critical_depth_command(app, ctx, status);
   runner::add_tilt_command(app, ctx, status);
   runner::add_fos_command(app, ctx, status);
+  runner::add_probability_command(app, ctx, status);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <utility>
 #include <vector>
 
 namespace fdem::stochastic {
@@ -71,6 +72,24 @@ inline double depth_quantile(std::vector<double> ds, double q) {
   if (std::isinf(ds[hi]) || std::isinf(ds[lo]))
     return h == static_cast<double>(lo) ? ds[lo] : ds[hi];
   return ds[lo] + (h - static_cast<double>(lo)) * (ds[hi] - ds[lo]);
+}
+
+/// A distribution-free confidence band of the q-quantile of Ds: the order statistics
+/// x_(j) <= x_(k) with j, k = n q -+ z sqrt(n q (1 - q)) (the normal approximation of the
+/// binomial count of samples below the quantile; Conover 1999, Sect. 3.2), NaN counted as
+/// +infinity. Its width is the sampling error of the quantile of a study of n realisations.
+inline std::pair<double, double> quantile_band(std::vector<double> ds, double q,
+                                               double z = 1.959963984540054) {
+  fdem::detail::require(!ds.empty(), "quantile_band realisations", 0, "must not be empty");
+  fdem::detail::require(q > 0 && q < 1, "quantile_band q", q, "must be in (0, 1)");
+  for (double& d : ds)
+    if (std::isnan(d)) d = std::numeric_limits<double>::infinity();
+  std::sort(ds.begin(), ds.end());
+  const double n = static_cast<double>(ds.size()), half = z * std::sqrt(n * q * (1 - q));
+  const auto rank = [&](double r) { // 1-based rank, clipped to [1, n]
+    return static_cast<std::size_t>(std::min(n, std::max(1.0, r))) - 1;
+  };
+  return {ds[rank(std::floor(n * q - half))], ds[rank(std::ceil(n * q + half))]};
 }
 
 } // namespace fdem::stochastic
