@@ -59,7 +59,16 @@ public:
   ~mpi_session() {
     int done = 0;
     MPI_Finalized(&done);
-    if (owner_ && !done) MPI_Finalize();
+    if (!owner_ || done) return;
+    // MPI_Finalize synchronises the ranks and Open MPI busy-polls while it waits: the workers,
+    // which end while rank 0 still writes the figure, would each spin a core. Meet idle first.
+    MPI_Request req;
+    MPI_Ibarrier(MPI_COMM_WORLD, &req);
+    for (int flag = 0; !flag;) {
+      MPI_Test(&req, &flag, MPI_STATUS_IGNORE);
+      if (!flag) std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    }
+    MPI_Finalize();
   }
   mpi_session(const mpi_session&) = delete;
   mpi_session& operator=(const mpi_session&) = delete;
@@ -79,10 +88,10 @@ enum mpi_tag : int { tag_ready = 1, tag_work = 2, tag_stop = 3, tag_result = 4 }
 
 /// Waits for `req` without spinning a core (Open MPI's blocking calls busy-poll, which would take
 /// the CPU from the ranks still computing on the same node).
-inline void mpi_wait_idle(MPI_Request& req) {
+inline void mpi_wait_idle(MPI_Request& req, MPI_Status* status = MPI_STATUS_IGNORE) {
   int flag = 0;
   while (true) {
-    MPI_Test(&req, &flag, MPI_STATUS_IGNORE);
+    MPI_Test(&req, &flag, status);
     if (flag) return;
     std::this_thread::sleep_for(std::chrono::milliseconds(2));
   }
@@ -189,7 +198,9 @@ inline sweep_result run_sweep_mpi(const sweep_spec& spec, const problem& f,
     while (true) {
       unsigned long long k = 0;
       MPI_Status st;
-      MPI_Recv(&k, 1, MPI_UNSIGNED_LONG_LONG, 0, MPI_ANY_TAG, comm, &st);
+      MPI_Request req; // not MPI_Recv: it would spin while rank 0 records the last row
+      MPI_Irecv(&k, 1, MPI_UNSIGNED_LONG_LONG, 0, MPI_ANY_TAG, comm, &req);
+      detail::mpi_wait_idle(req, &st);
       if (st.MPI_TAG == detail::tag_stop) break;
       const double t_point = now();
       std::string error;
