@@ -105,7 +105,7 @@ if(FDEM_BUILD_TESTS)
                 $<$<EQUAL:${rc},2>:-DNOT_CREATED=${out}>
                 -P ${PROJECT_SOURCE_DIR}/tests/cli/expect_exit.cmake)
     endfunction()
-    foreach(scene sect41 table1_theta65 benched_four_sets wedge_3d)
+    foreach(scene sect41 table1_theta65 table1_theta65_uncertainty benched_four_sets wedge_3d)
       set(FDEM_RUNNER_TEST_EXTRA "-DEXPECT_STDOUT=blocks .*contacts .*lump points .*time step")
       fdem_runner_test(check.${scene} 0 "" check ${scenes}/${scene}.toml)
     endforeach()
