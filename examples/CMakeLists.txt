@@ -29,6 +29,7 @@ fdem_add_example(fig06 fig06.cpp)
 fdem_add_example(fos_depth fos_depth.cpp)
 fdem_add_example(vtk_slope vtk_slope.cpp)
 fdem_add_example(table4 table4.cpp)
+fdem_add_example(stage_steps stage_steps.cpp) # steps per stage by damping policy (PERFORMANCE.md)
 # ---- end of example executables ----------------------------------------------------------------
 
 # ---- the fdem runner (scene files: needs toml++) -------------------------------------------------

@@ -11,6 +11,7 @@
 // are rebuilt from all the parts in DIR after every run, so runs in parts add up to the whole.
 #include "common/example_support.hpp"
 
+#include "fdem/damping/adaptive_damping.hpp"
 #include "fdem/excavation/staged.hpp"
 #include "fdem/integrate/density_scaling.hpp"
 #include "fdem/lem/plane_failure.hpp"
@@ -45,6 +46,9 @@ struct knobs {
   bool clip = false;
   /// Refinement of the bracket: bisection (< 0) or a march from this many coarse stages back.
   int march_back = -1;
+  /// Density scaling quantile (scale_density_to_quantile): < 0 none (0.5 with `clip`); 1 scales
+  /// every block to the step of the most compliant one, one time step for all blocks.
+  double scale_quantile = -1.0;
 };
 
 struct outcome {
@@ -77,7 +81,8 @@ outcome run(const knobs& k, const Rule& rule, const Damping& damping) {
   o.relax.tolerance = k.tolerance;
   o.relax.time_step_factor = k.dt_factor;
   o.relax.max_steps = 400000;
-  if (k.clip) o.relax.time_step = scale_density_to_quantile(sm.model, 0.5, k.dt_factor);
+  const double q = k.scale_quantile >= 0 ? k.scale_quantile : (k.clip ? 0.5 : -1.0);
+  if (q >= 0) o.relax.time_step = scale_density_to_quantile(sm.model, q, k.dt_factor);
   if (k.march_back >= 0) {
     o.refine = critical_depth_options::march;
     o.march_back = k.march_back;
@@ -93,6 +98,7 @@ template <class Space, class T, class Rule> outcome with_damping(const knobs& k,
     return run<Space, T>(k, rule, viscous_damping::for_mode(75.0, 1.0));
   }
   if (k.damping == "kinetic") return run<Space, T>(k, rule, kinetic_damping{});
+  if (k.damping == "adaptive") return run<Space, T>(k, rule, adaptive_damping{});
   if (k.damping == "local_0.5") return run<Space, T>(k, rule, local_damping{0.5});
   return run<Space, T>(k, rule, local_damping{0.8});
 }
@@ -147,11 +153,10 @@ const char* const header = "knob,value,ds_m,error_pct,wall_s,steps\n";
 
 int main(int argc, char** argv) try {
   // --knob LIST and --combine are this example's own options; the rest are every example's.
-  const std::vector<std::string> knob_names{"default",     "block_size_m", "block_m_res_0.25",
-                                            "step_m",      "resolution_m", "tolerance",
-                                            "damping",     "dt_factor",    "lump_rule",
-                                            "block_shape", "refine",       "slope_examples",
-                                            "space",       "precision"};
+  const std::vector<std::string> knob_names{
+      "default",     "block_size_m", "block_m_res_0.25", "step_m",    "resolution_m",
+      "tolerance",   "damping",      "mass_scaling",     "dt_factor", "lump_rule",
+      "block_shape", "refine",       "slope_examples",   "space",     "precision"};
   std::vector<std::string> selected;
   bool combine_only = false;
   CLI::App app("accuracy_cost");
@@ -207,8 +212,15 @@ int main(int argc, char** argv) try {
     add("tolerance", label(t), [t](knobs& k) { k.tolerance = t; });
   }
   // No damping at all is left out: an undamped model never meets the tolerance.
-  for (std::string d : {"local_0.5", "viscous", "kinetic"})
+  for (std::string d : {"local_0.5", "viscous", "kinetic", "adaptive"})
     add("damping", d, [d](knobs& k) { k.damping = d; });
+  // Mass scaling to one time step for all blocks (legal for statics: the equilibrium has no
+  // mass in it), alone and with adaptive damping.
+  for (std::string d : {"local", "adaptive"})
+    add("mass_scaling", "all_blocks+" + d, [d](knobs& k) {
+      k.scale_quantile = 1.0;
+      k.damping = d;
+    });
   for (double f : {0.5, 0.95, 1.0})
     add("dt_factor", label(f), [f](knobs& k) { k.dt_factor = f; });
   for (std::string r : {"gauss", "centre"})

@@ -26,7 +26,7 @@ std::string moved_text(const example::moving_mass& m) {
 int main(int argc, char** argv) try {
   const example::stopwatch clock;
   std::string cohesion = "0.13", resolution, step, thetas_text, spacing, shift, intact_tensile,
-              parallel_mode = "auto";
+              parallel_mode = "auto", damping = "local";
   const auto opt = example::parse_with(
       argc, argv, "fig13",
       {{"--cohesion", "MPa, cohesion of the set-1 joints (default 0.13, Sect. 4.1)", &cohesion,
@@ -45,9 +45,11 @@ int main(int argc, char** argv) try {
        {"--theta", "comma-separated joint inclinations [deg] (default 50,55,...,80)", &thetas_text,
         example::number_list(example::number_in(0, 90, true, true, "deg"))},
        {"--parallel", example::parallel_help(), &parallel_mode,
-        example::one_of({"auto", "across", "inside"})}});
+        example::one_of({"auto", "across", "inside"})},
+       {"--damping", example::damping_help(), &damping, example::one_of({"local", "adaptive"})}});
   example::apply_threads(opt);
   example::dem_settings d;
+  d.adaptive_damping = damping == "adaptive";
   d.resolution =
       resolution.empty() ? (opt.quick ? 1.0 : 0.5) : example::number("--resolution", resolution);
   if (!step.empty()) d.step = example::number("--step", step);

@@ -10,7 +10,8 @@ using namespace fdem;
 
 int main(int argc, char** argv) try {
   const example::stopwatch clock;
-  std::string tensile = "0.6", resolution, step, thetas_text, parallel_mode = "auto";
+  std::string tensile = "0.6", resolution, step, thetas_text, parallel_mode = "auto",
+              damping = "local";
   const auto opt = example::parse_with(
       argc, argv, "table1",
       {{"--tensile", "MPa, tensile strength of the joints (default 0.6, the Sect. 4.1 joint's)",
@@ -24,9 +25,11 @@ int main(int argc, char** argv) try {
        {"--theta", "comma-separated joint inclinations [deg] (default 60,65,70,75)", &thetas_text,
         example::number_list(example::number_in(0, 90, true, true, "deg"))},
        {"--parallel", example::parallel_help(), &parallel_mode,
-        example::one_of({"auto", "across", "inside"})}});
+        example::one_of({"auto", "across", "inside"})},
+       {"--damping", example::damping_help(), &damping, example::one_of({"local", "adaptive"})}});
   example::apply_threads(opt);
   example::dem_settings d;
+  d.adaptive_damping = damping == "adaptive";
   d.resolution =
       resolution.empty() ? (opt.quick ? 2.0 : 1.0) : example::number("--resolution", resolution);
   // Stages every `resolution` metres (the progressive excavation): with three sets of joints the

@@ -52,6 +52,47 @@ TEST_CASE("every damping policy relaxes a bonded incline block to the elastic cl
     const double omega = std::sqrt(1e9 * 1.0 / (rho * 0.5));
     check_incline(fdem::viscous_damping::for_mode(omega));
   }
+  SECTION("adaptive") { check_incline(fdem::adaptive_damping{}); }
+}
+
+TEST_CASE("adaptive damping estimates the lowest frequency of a block on its bed", "[damping]") {
+  // A b x h block on a flat bonded bed under gravity: the load is symmetric, so only the
+  // vertical mode moves, omega^2 = kn b / m (two corner points of area b/2, plane strain per
+  // metre). The Rayleigh quotient of that one-mode motion is omega^2 exactly; 1e-6 allows the
+  // force sums' rounding over the last window of a settled block.
+  one_thread single;
+  const double b = 1.0, h = 0.5, kn = 1e9, ks = 0.4e9;
+  model2 m = block_on_base(b, h, joint(40, kn, ks, 1e6, 1e6), 0.0);
+  fdem::dynamic_relaxation<fdem::mohr_coulomb_law, fdem::adaptive_damping> st;
+  st.damping.max_coefficient = 1e4; // the default clamp 1000/s is below this block's 2 omega
+  const auto r = relax_checked(st, m, {});
+  REQUIRE(r.verdict == verdict::stable);
+  const double omega = std::sqrt(kn * b / (rho * b * h));
+  CHECK(st.damping.omega_estimate() == Approx(omega).epsilon(1e-6));
+  CHECK(st.damping.coefficient() == Approx(2 * omega).epsilon(1e-6));
+  // Critically damped, the decay from the first step's unbalance (the full weight) to the
+  // tolerance 1e-5 takes about ln(1e5) / omega: 11.5 / omega plus the first window of 10 steps
+  // undamped, and the checks every 20 steps. Local damping 0.8 takes several times that.
+  const double steps_ideal = std::log(1e5) / omega / r.dt;
+  CHECK(r.steps < 3 * steps_ideal + 40);
+  model2 m2 = block_on_base(b, h, joint(40, kn, ks, 1e6, 1e6), 0.0);
+  local_stepper st_local;
+  CHECK(relax_checked(st_local, m2, {}).steps > r.steps);
+}
+
+TEST_CASE("adaptive damping: bad settings are refused, naming the field", "[damping]") {
+  model2 m = block_on_base(1.0, 0.5, joint(40, 1e9, 0.4e9, 1e6, 1e6), 0.0);
+  auto refused = [&](auto edit, const char* field) {
+    fdem::dynamic_relaxation<fdem::mohr_coulomb_law, fdem::adaptive_damping> st;
+    edit(st.damping);
+    CHECK_THROWS_WITH(st.do_steps(m, 1e-5, 1), Catch::Contains(field));
+  };
+  refused([](auto& d) { d.ratio = 0; }, "adaptive_damping.ratio");
+  refused([](auto& d) { d.refresh_steps = 0; }, "adaptive_damping.refresh_steps");
+  refused([](auto& d) { d.min_coefficient = -1; }, "adaptive_damping.min_coefficient");
+  refused([](auto& d) { d.max_coefficient = NAN; }, "adaptive_damping.max_coefficient");
+  refused([](auto& d) { d.initial_coefficient = INFINITY; },
+          "adaptive_damping.initial_coefficient");
 }
 
 TEST_CASE("kinetic damping settles the Sect. 4.1 slope like local damping", "[damping]") {

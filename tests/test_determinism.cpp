@@ -3,7 +3,8 @@
 // block sums its own contact list in a fixed order, so no sum depends on the partition. Checked
 // with == on every block's displacement, rotation and velocity and every lump point's shear
 // force and flags, for plane strain and 3D models of a few hundred blocks under Mohr-Coulomb with
-// local damping (and kinetic damping, whose energy sum runs on one thread), and on relax().
+// local damping (and kinetic and adaptive damping, whose energy and Rayleigh sums run on one
+// thread), and on relax().
 #include "core_scenes.hpp"
 
 #include <catch2/catch.hpp>
@@ -159,6 +160,11 @@ TEST_CASE("1 and 2 threads: bitwise identical steps", "[determinism]") {
     check_bitwise<fdem::plane_strain, fdem::kinetic_damping>(300);
   }
   SECTION("3D, kinetic damping") { check_bitwise<fdem::space_3d, fdem::kinetic_damping>(300); }
+  // Its Rayleigh sums run over the free blocks in index order on one thread, every 10 steps.
+  SECTION("plane strain, adaptive damping") {
+    check_bitwise<fdem::plane_strain, fdem::adaptive_damping>(300);
+  }
+  SECTION("3D, adaptive damping") { check_bitwise<fdem::space_3d, fdem::adaptive_damping>(300); }
 }
 
 TEST_CASE("every instruction set: bitwise the scalar kernel's steps", "[determinism][simd]") {

@@ -6,6 +6,7 @@
 
 #include "example_support.hpp"
 
+#include "fdem/damping/adaptive_damping.hpp"
 #include "fdem/excavation/staged.hpp"
 #include "fdem/integrate/density_scaling.hpp"
 #include "fdem/lem/polygon_wedge.hpp"
@@ -187,12 +188,10 @@ struct dem_depth {
   double ds() const { return result.found ? result.depth : NAN; } ///< NaN: nothing failed
 };
 
-/// The critical depth of a scene in plane strain with the settings and `procedure`, searched up
-/// to `max_depth` (0 = as deep as the procedure goes).
-inline dem_depth
-critical_depth(const fdem::slope_scene& s, const dem_settings& d,
-               const fdem::excavation_procedure& procedure = fdem::excavation_procedure::vertical(),
-               double max_depth = 0.0) {
+namespace detail {
+template <class Damping>
+dem_depth critical_depth_with(const fdem::slope_scene& s, const dem_settings& d,
+                              const fdem::excavation_procedure& procedure, double max_depth) {
   const stopwatch clock;
   fdem::critical_depth_options o;
   o.procedure = procedure;
@@ -206,16 +205,34 @@ critical_depth(const fdem::slope_scene& s, const dem_settings& d,
   dem_depth out;
   out.blocks = sm.model.num_blocks();
   out.build_seconds = clock.seconds();
-  stepper st;
+  fdem::dynamic_relaxation<fdem::mohr_coulomb_law, Damping> st;
   out.result = fdem::find_critical_depth(sm, st, o);
   if (out.result.found && out.result.failed_depth > 0)
     out.moved = moving_mass_of(sm, out.result, procedure.at(s.geometry, out.result.failed_depth));
   return out;
 }
+} // namespace detail
+
+/// The critical depth of a scene in plane strain with the settings and `procedure`, searched up
+/// to `max_depth` (0 = as deep as the procedure goes).
+inline dem_depth
+critical_depth(const fdem::slope_scene& s, const dem_settings& d,
+               const fdem::excavation_procedure& procedure = fdem::excavation_procedure::vertical(),
+               double max_depth = 0.0) {
+  if (d.adaptive_damping)
+    return detail::critical_depth_with<fdem::adaptive_damping>(s, d, procedure, max_depth);
+  return detail::critical_depth_with<fdem::local_damping>(s, d, procedure, max_depth);
+}
 
 // ---- several critical depths -------------------------------------------------------------------
 
 /// The `--parallel` option of the examples that compute one critical depth per parameter value.
+inline const char* damping_help() {
+  return "local|adaptive: Cundall's local damping 0.8 (default), or adaptive dynamic relaxation "
+         "(viscous at twice a Rayleigh-quotient estimate of the lowest frequency: fewer steps per "
+         "stable stage, not every depth the same; docs/PERFORMANCE.md)";
+}
+
 inline const char* parallel_help() {
   return "auto|across|inside: the critical depths in parallel, each model stepping on one "
          "thread, or one after the other with every thread inside each (default auto: across "

@@ -8,6 +8,7 @@
 #include "fdem/contact/detect.hpp"
 #include "fdem/contact/lump_rule.hpp"
 #include "fdem/contact/patch.hpp"
+#include "fdem/damping/adaptive_damping.hpp"
 #include "fdem/damping/damping_policy.hpp"
 #include "fdem/detail/require.hpp"
 #include "fdem/excavation/procedure.hpp"

@@ -27,6 +27,12 @@ template <class L, class = void> struct has_validate : std::false_type {};
 template <class L>
 struct has_validate<L, std::void_t<decltype(std::declval<const L&>().validate())>>
     : std::true_type {};
+/// Whether a damping policy asks for Rayleigh-quotient estimates (`adaptive`, see
+/// adaptive_damping.hpp; user policies need not say).
+template <class D, class = void> struct is_adaptive_damping : std::false_type {};
+template <class D>
+struct is_adaptive_damping<D, std::void_t<decltype(D::adaptive)>>
+    : std::bool_constant<D::adaptive> {};
 } // namespace detail
 
 /// A per-step hook that does nothing (skipped at compile time).
@@ -66,9 +72,17 @@ public:
     if constexpr (detail::has_validate<Law>::value) law.validate();
     damping.prepare(dt);
     if (diagnose || Damping::kinetic) diag_.resize(static_cast<std::size_t>(m.num_blocks()) * 3);
+    if constexpr (adaptive) {
+      rayleigh_.resize(static_cast<std::size_t>(m.num_blocks()) * rayleigh_stride<Space>);
+      if (rayleigh_blocks_ != m.num_blocks()) fresh_ = true; // a new model: no last force
+      rayleigh_blocks_ = m.num_blocks();
+    }
     auto h = m.hot_view();
     isa_ = lanes_possible(m) ? resolve_simd_isa(simd) : simd_isa::scalar;
     double* diag = diag_.empty() ? nullptr : diag_.data();
+    double* ray = rayleigh_.empty() ? nullptr : rayleigh_.data();
+    const int window0 = window_;
+    const bool fresh0 = fresh_;
     const T tdt = static_cast<T>(dt);
     FDEM_OMP(parallel if (h.n_active_contacts >= min_parallel_contacts)) {
       // This thread's share of the sweep: blocks [blo, bhi), the free ones [f0, f1) of the free
@@ -89,18 +103,24 @@ public:
         const bool last = s == n - 1;
         if constexpr (Damping::kinetic) {
           if (last)
-            sweep<Space, true, true>(h, tdt, sh, f0, diag);
+            sweep<Space, true, true>(h, tdt, sh, f0, diag, {ray, fresh0 && s == 0});
           else
-            sweep<Space, true, false>(h, tdt, sh, f0, diag);
+            sweep<Space, true, false>(h, tdt, sh, f0, diag, {ray, fresh0 && s == 0});
         } else {
           if (!last)
-            sweep<Space, false, false>(h, tdt, sh, f0, diag);
+            sweep<Space, false, false>(h, tdt, sh, f0, diag, {ray, fresh0 && s == 0});
           else if (diagnose)
-            sweep<Space, true, true>(h, tdt, sh, f0, diag);
+            sweep<Space, true, true>(h, tdt, sh, f0, diag, {ray, fresh0 && s == 0});
           else
-            sweep<Space, false, true>(h, tdt, sh, f0, diag);
+            sweep<Space, false, true>(h, tdt, sh, f0, diag, {ray, fresh0 && s == 0});
         }
         FDEM_OMP(barrier)
+        if constexpr (adaptive) {
+          if ((window0 + s + 1) % damping.refresh_steps == 0) {
+            FDEM_OMP(single)
+            observe_window<Space>(h, ray); // single's barrier: every thread sees the new c
+          }
+        }
         if constexpr (Damping::kinetic) {
           FDEM_OMP(single) {
             // Fixed-order sum: deterministic for any thread count.
@@ -135,13 +155,25 @@ public:
         }
       }
     }
+    if constexpr (adaptive) {
+      window_ = static_cast<int>((window0 + n) % damping.refresh_steps);
+      fresh_ = fresh_ && n == 0;
+    }
     m.advance(n, dt);
   }
 
   /// Per-block records of the last diagnosed step: |F|^2, |M|^2 and kinetic energy.
   const std::vector<double>& diagnostics() const { return diag_; }
-  /// Forgets the kinetic-damping peak (call when a new stage starts).
-  void reset() { last_ke_ = 0.0; }
+  /// Forgets the kinetic-damping peak and the adaptive damping's estimate (call when a new stage
+  /// starts).
+  void reset() {
+    last_ke_ = 0.0;
+    if constexpr (adaptive) {
+      damping.restart();
+      fresh_ = true;
+      window_ = 0;
+    }
+  }
 
 private:
   /// Lanes need the stock laws and element offsets that fit the gathers' 32-bit indices.
@@ -222,21 +254,29 @@ private:
   /// Phase B in chunks of blocks: each chunk's own contacts (those reaching the next share were
   /// computed in phase A: only their own half is added), then its free blocks; `fq` walks the
   /// free list.
+  /// Where this step's Rayleigh-quotient terms go (adaptive damping only); `fresh`: the blocks'
+  /// recorded forces are not of this stage, so this step only records them.
+  struct rayleigh_step {
+    double* terms;
+    bool fresh;
+  };
+
   template <class Space, bool Record, bool Out, class Hot, class T>
-  void sweep(const Hot& h, T dt, const share& sh, int fq, double* diag) const {
+  void sweep(const Hot& h, T dt, const share& sh, int fq, double* diag, rayleigh_step ray) const {
     for (int b = sh.blo; b < sh.bhi; b += chunk) {
       const int e = b + chunk < sh.bhi ? b + chunk : sh.bhi;
       detail::contacts_sweep_isa<Space, Out>(isa_, h, law, dt, h.own_offset[b], h.own_offset[e],
                                              e <= sh.zone ? h.n_blocks : sh.bhi);
       const int fe = lower_index(h.free_blocks, fq, h.n_free_blocks, e);
-      update_blocks<Space, Record>(h, dt, fq, fe, diag);
+      update_blocks<Space, Record>(h, dt, fq, fe, diag, ray);
       reset_sums<Space>(h, b, e);
       fq = fe;
     }
   }
 
   template <class Space, bool Record, class Hot, class T>
-  void update_blocks(const Hot& h, T dt, int begin, int end, double* diag) const {
+  void update_blocks(const Hot& h, T dt, int begin, int end, double* diag,
+                     rayleigh_step ray) const {
     constexpr int D = Space::dim, R = Space::rot;
     for (int q = begin; q < end; ++q) {
       const int b = h.free_blocks[q];
@@ -258,6 +298,9 @@ private:
         diag[3 * b] = static_cast<double>(f2);
         diag[3 * b + 1] = static_cast<double>(m2);
       }
+      if constexpr (adaptive)
+        rayleigh_terms<Space>(k, c, dt, F, M, ray.fresh,
+                              ray.terms + static_cast<std::ptrdiff_t>(rayleigh_stride<Space>) * b);
       for (int d = 0; d < D; ++d)
         k.v[d] = damping.velocity(k.v[d], dt * c.inv_mass[d] * damping.force(F[d], k.v[d]));
       if constexpr (D == 2) {
@@ -295,7 +338,68 @@ private:
     }
   }
 
+  static constexpr bool adaptive = detail::is_adaptive_damping<Damping>::value;
+  /// Per block: the last step's force and moment, then sum du.(-dF) and sum du.M du.
+  template <class Space> static constexpr int rayleigh_stride = Space::dim + Space::rot + 2;
+
+  /// This step's Rayleigh-quotient terms of one block: du = dt v (the velocity before the
+  /// update: u moved by it since the last force evaluation) against the change of the
+  /// unbalanced force since then (gravity cancels; damping is not in F). Fixed DOFs have v = 0.
+  template <class Space, class K, class C, class T>
+  static void rayleigh_terms(const K& k, const C& c, T dt, const T* F, const T* M, bool fresh,
+                             double* r) {
+    constexpr int D = Space::dim, R = Space::rot;
+    double stiff = 0, mass = 0;
+    for (int d = 0; d < D; ++d) {
+      const double du = static_cast<double>(dt) * static_cast<double>(k.v[d]);
+      stiff -= du * (static_cast<double>(F[d]) - r[d]);
+      mass += static_cast<double>(c.mass) * du * du;
+      r[d] = static_cast<double>(F[d]);
+    }
+    double dth[R];
+    for (int q = 0; q < R; ++q) {
+      dth[q] = static_cast<double>(dt) * static_cast<double>(k.w[q]);
+      stiff -= dth[q] * (static_cast<double>(M[q]) - r[D + q]);
+      r[D + q] = static_cast<double>(M[q]);
+    }
+    if constexpr (D == 2) {
+      mass += static_cast<double>(c.inertia[0]) * dth[0] * dth[0];
+    } else {
+      const T* I = c.inertia; // xx yy zz xy xz yz
+      mass += static_cast<double>(I[0]) * dth[0] * dth[0] +
+              static_cast<double>(I[1]) * dth[1] * dth[1] +
+              static_cast<double>(I[2]) * dth[2] * dth[2] +
+              2 * (static_cast<double>(I[3]) * dth[0] * dth[1] +
+                   static_cast<double>(I[4]) * dth[0] * dth[2] +
+                   static_cast<double>(I[5]) * dth[1] * dth[2]);
+    }
+    if (fresh) { // no last force of this stage yet: this step only records it
+      r[D + R] = r[D + R + 1] = 0;
+      return;
+    }
+    r[D + R] += stiff;
+    r[D + R + 1] += mass;
+  }
+
+  /// Sums the window's terms over the free blocks in index order (the same for any thread
+  /// count), hands them to the damping and starts the next window.
+  template <class Space, class Hot> void observe_window(const Hot& h, double* ray) {
+    constexpr int S = rayleigh_stride<Space>, W = S - 2;
+    double stiff = 0, mass = 0;
+    for (int q = 0; q < h.n_free_blocks; ++q) {
+      double* r = ray + static_cast<std::ptrdiff_t>(S) * h.free_blocks[q];
+      stiff += r[W];
+      mass += r[W + 1];
+      r[W] = r[W + 1] = 0;
+    }
+    damping.observe(stiff, mass);
+  }
+
   std::vector<double> diag_;
+  std::vector<double> rayleigh_;
+  int rayleigh_blocks_ = -1;
+  bool fresh_ = true;               ///< the blocks' recorded forces are not of this stage yet
+  int window_ = 0;                  ///< steps into the current Rayleigh window
   simd_isa isa_ = simd_isa::scalar; ///< what do_steps resolved `simd` to
   double last_ke_ = 0.0;
   bool reset_ = false;

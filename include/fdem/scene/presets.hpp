@@ -44,6 +44,10 @@ struct dem_settings {
   /// 2000: the same critical depths, brackets and stage counts for all of Table 1, Fig. 13 and
   /// the 54 points of Figs. 7-12 (docs/REPRODUCTION.md).
   long energy_window_steps = 1000;
+  /// Adaptive dynamic relaxation (fdem/damping/adaptive_damping.hpp: viscous damping at twice a
+  /// Rayleigh-quotient estimate of the lowest frequency) instead of local damping 0.8. A knob:
+  /// fewer steps per stable stage, but not every critical depth the same (docs/PERFORMANCE.md).
+  bool adaptive_damping = false;
 };
 
 /// The paper's joint (Sect. 4.1: phi 30 deg, sigma_t 0.6 MPa; MODEL.md stiffnesses) with the
