@@ -86,7 +86,7 @@ for r in $(seq "$repeats"); do
     for th in 1 2; do
       for tree in base new; do
         dir=$base_tree; [ $tree = new ] && dir=$new_tree
-        record $tree "step_${size}_${th}t" "$r" "$(bench_rate "$dir" "^step/3d/double/$size/threads:$th\$")" M_lump_per_s
+        record $tree "step_${size}_${th}t" "$r" "$(bench_rate "$dir" "^step/3d/double/$size/threads:$th/")" M_lump_per_s
       done
     done
   done
