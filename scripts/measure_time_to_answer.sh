@@ -8,7 +8,8 @@
 # idle cores (the baseline's examples are most of it); run it on an otherwise idle machine.
 #   bash scripts/measure_time_to_answer.sh [--base DIR] [--repeats N] [--example-repeats N]
 #                                          [--skip-build] [--no-examples] [--quick] [--out DIR]
-# --quick passes --quick to the examples (a smoke test of this script, not the issue's figures).
+# --quick passes --quick to the examples (a smoke test of this script, not the issue's figures);
+# --summary-only reprints the table from DIR/runs.csv of an earlier run.
 # DIR (default /work/wt/perf-base, else build/time-to-answer-base) is a worktree of the baseline;
 # it is created with `git worktree add --detach` when missing. Both trees are built with their
 # release preset (targets bench_contacts, table1, fig13 only).
@@ -23,6 +24,7 @@ example_repeats=1
 build=1
 examples=1
 quick=()
+summary_only=0
 out="$new_tree/results/time_to_answer"
 while [ $# -gt 0 ]; do
   case "$1" in
@@ -32,6 +34,7 @@ while [ $# -gt 0 ]; do
   --skip-build) build=0; shift ;;
   --no-examples) examples=0; shift ;;
   --quick) quick=(--quick); shift ;;
+  --summary-only) summary_only=1; shift ;;
   --out) out=$2; shift 2 ;;
   *) echo "measure_time_to_answer.sh: unknown option '$1' (see the header of this script)" >&2
      exit 2 ;;
@@ -41,6 +44,10 @@ for n in "$repeats" "$example_repeats"; do
   [[ "$n" =~ ^[1-9][0-9]*$ ]] || { echo "measure_time_to_answer.sh: repeats '$n' must be a positive integer" >&2; exit 2; }
 done
 mkdir -p "$out"
+log="$out/runs.csv"
+median() { sort -g | awk '$1 != "" {a[++n]=$1} END {if (n) print (n%2 ? a[(n+1)/2] : (a[n/2]+a[n/2+1])/2)}'; }
+loadavg() { cut -d' ' -f1 /proc/loadavg; }
+if [ "$summary_only" = 0 ]; then
 
 if [ ! -d "$base_tree" ]; then
   git worktree add --detach "$base_tree" "$base_commit"
@@ -59,9 +66,6 @@ if [ "$build" = 1 ]; then
   done
 fi
 
-median() { sort -g | awk '{a[NR]=$1} END {print (NR%2 ? a[(NR+1)/2] : (a[NR/2]+a[NR/2+1])/2)}'; }
-loadavg() { cut -d' ' -f1 /proc/loadavg; }
-log="$out/runs.csv"
 echo "tree,what,repeat,value,unit,load1" >"$log"
 record() { echo "$1,$2,$3,$4,$5,$(loadavg)" >>"$log"; }
 
@@ -126,12 +130,14 @@ if [ "$examples" = 1 ]; then
   done
 fi
 
+fi # summary_only
+
 # The table: medians per (tree, what), then new / base.
 med() { awk -F, -v t="$1" -v w="$2" '$1==t && $2==w {print $4}' "$log" | median; }
 {
   echo
   echo "time to answer: this tree ($(git rev-parse --short HEAD)$(git diff --quiet || echo '+changes')) against $base_commit;"
-  echo "medians of $repeats repeats (examples $example_repeats${quick[0]:+, examples with --quick}); load average during the runs: $(awk -F, 'NR>1 {print $6}' "$log" | sort -g | sed -n '1p;$p' | paste -sd- -)"
+  echo "medians of up to $(awk -F, 'NR>1 && $2 ~ /^(step|theta)/ {if ($3>m) m=$3} END {print m+0}' "$log") repeats (examples $(awk -F, 'NR>1 && $2=="table1" {if ($3>m) m=$3} END {print m+0}' "$log")${quick[0]:+, examples with --quick}); load average during the runs: $(awk -F, 'NR>1 {print $6}' "$log" | sort -g | sed -n '1p;$p' | paste -sd- -)"
   printf '%-34s %12s %12s %9s %s\n' figure base new new/base better
   row() { # what label unit better(higher|lower)
     local b n
@@ -151,6 +157,7 @@ med() { awk -F, -v t="$1" -v w="$2" '$1==t && $2==w {print $4}' "$log" | median;
   row run_main_examples "run_main.sh examples" s lower
   for tree in base new; do
     s1=$(med $tree theta65_1t); s2=$(med $tree theta65_2t)
+    [ -n "$s1" ] && [ -n "$s2" ] || continue
     printf '%-34s %s\n' "speedup 1->2 threads theta 65, $tree" "$(python3 -c "print(round($s1 / $s2, 3))")"
   done
   echo "every run: $log"
