@@ -9,6 +9,10 @@ function(fdem_add_example name)
   endif()
   fdem_target_warnings(${name})
   fdem_target_native(${name})
+  # The ci preset compiles its examples at -O0 (their CTests parse options and run small scenes):
+  # under its sanitizers -O0 costs a third less compile time than -O1 (README, sanitizers).
+  separate_arguments(_fdem_example_flags UNIX_COMMAND "${FDEM_EXAMPLE_FLAGS}")
+  target_compile_options(${name} PRIVATE ${_fdem_example_flags})
 endfunction()
 
 # ---- example executables: add one line per example ---------------------------------------------

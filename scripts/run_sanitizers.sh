@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Builds and runs the whole test suite under the sanitizers, installing missing packages first.
 #   bash scripts/run_sanitizers.sh           # both: AddressSanitizer+UBSan, then ThreadSanitizer
-#   bash scripts/run_sanitizers.sh --asan    # only the debug-asan preset (g++ -O1 -g, ASan+UBSan)
+#   bash scripts/run_sanitizers.sh --asan    # only the debug-asan preset (the ci preset's ASan+UBSan)
 #   bash scripts/run_sanitizers.sh --tsan    # only the tsan preset (clang 14, libomp + Archer)
 # Options: --lock FILE  take `flock FILE` around each chunk (a shared machine: no hold is longer
 #                       than one chunk's build and tests), e.g. --lock /tmp/fdem_cpu.lock

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Builds fdem and runs the whole test suite (ctest), installing missing packages first.
-#   bash scripts/run_tests.sh          # preset "ci" when CI=true (warnings as errors), else "release"
+#   bash scripts/run_tests.sh          # preset "release"; with CI=true preset "ci" instead: the
+#                                      # tests and examples under ASan+UBSan, warnings as errors
 #   bash scripts/run_tests.sh --asan   # additionally build and test the debug-asan preset
 # Exits non-zero on any failure.
 set -euo pipefail
