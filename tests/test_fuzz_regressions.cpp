@@ -86,3 +86,32 @@ TEST_CASE("fuzz defect 3 (toml_parse_value_assert): a '}' where an array expects
   CHECK_THAT(message_of("name = \"x\"\na = [{b = 1}, {c = [2]}] # [}\nd = \"[}\"\n"),
              !Contains("'}' inside an array"));
 }
+
+TEST_CASE("fuzz defect 4 (toml_quote_in_bare_value): a quote inside a bare value ('2'x') opens no "
+          "string, so a non-ASCII character after it is refused",
+          "[fuzz][scene_file]") {
+  // libFuzzer's fourth crash (artifact crash-26e287c0, kept in
+  // tests/fuzz/regressions/toml_quote_in_bare_value.toml: "dip_deg =
+  // 2'````0```N``XXX\xef\xbb\x9f"): the reader's check took the quote for the start of a string and
+  // skipped the U+FEDF after it, but toml++ reads "2'..." as one bare value and asks its whitespace
+  // table about U+FEDF (TOML_UNREACHABLE, as in defect 2). A quote right after a bare value's
+  // character opens no string now.
+  const std::string artifact =
+      std::string(FDEM_SOURCE_DIR) + "/tests/fuzz/regressions/toml_quote_in_bare_value.toml";
+  std::ifstream in(artifact, std::ios::binary);
+  REQUIRE(in);
+  const std::string crash((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  CHECK_THAT(message_of(crash),
+             Contains("case.toml:4:") && Contains("a non-ASCII character outside a string"));
+  for (const std::string& line :
+       {std::string("a = 2'x\xc2\xb0'"), std::string("a = 2\"x\xc3\xa9\""),
+        std::string("a = 1979-05-27T07:32:00'\xc2\xb0'"), std::string("a = +1'\xc2\xb0")}) {
+    INFO("line " << line);
+    CHECK_THAT(message_of("name = \"x\"\n" + line + "\n"),
+               Contains("case.toml:2:") && Contains("a non-ASCII character outside a string"));
+  }
+  // Quotes that do open strings: after '=', ',', '[', '{', '.' and spaces.
+  CHECK_THAT(message_of("name = \"d\xc3\xa9j\xc3\xa0\"\na.'b\xc2\xb0' = ['\xc2\xb0',\"\xc2\xb0\"]\n"
+                        "c = {d='\xc2\xb0'}\ne=\"\xc2\xb0\"\n"),
+             !Contains("non-ASCII"));
+}

@@ -20,10 +20,13 @@ namespace {
 /// Runs the probe with `args`: alone (no launcher: the serial path) or under mpirun with `ranks`
 /// ranks; returns its exit status (-1 when it did not exit normally).
 int probe(int ranks, const std::string& args) {
-  std::string cmd;
+  // Under the ci preset's sanitizers: no leak check of the probe. Open MPI dlcloses its components
+  // in MPI_Finalize, so their start-up allocations (never freed) are reported from an unknown
+  // module that no LeakSanitizer suppression can name; ASan and UBSan still check every access.
+  std::string cmd = "ASAN_OPTIONS=\"${ASAN_OPTIONS}:detect_leaks=0\" ";
   if (ranks > 0)
-    cmd = std::string(FDEM_TEST_MPIEXEC) + " --oversubscribe --allow-run-as-root --bind-to none" +
-          " --mca btl_vader_single_copy_mechanism none -np " + std::to_string(ranks) + " ";
+    cmd += std::string(FDEM_TEST_MPIEXEC) + " --oversubscribe --allow-run-as-root --bind-to none" +
+           " --mca btl_vader_single_copy_mechanism none -np " + std::to_string(ranks) + " ";
   cmd += std::string(FDEM_TEST_PROBE) + " " + args + " > /dev/null 2>&1";
   const int status = std::system(cmd.c_str());
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;

@@ -379,8 +379,10 @@ namespace detail {
 /// ("[@]", "[=]", "[.a]", "[\x01]": TOML_ASSERT_ASSUME in parse_key), a non-ASCII character
 /// outside strings and comments ("20°", U+0222: TOML_UNREACHABLE in its whitespace table), and a
 /// '}' where an array expects a value ("[[}": TOML_ASSERT_ASSUME in parse_value). TOML allows
-/// none. Table headers are the lines that open with '[' outside any string, comment, array or
-/// inline table; the rest of the syntax is toml++'s to check.
+/// none. A quote inside a bare value ("2'x") opens no string, so a non-ASCII character after it
+/// is outside one (toml++ reads on to it as part of the value). Table headers are the lines that
+/// open with '[' outside any string, comment, array or inline table; the rest of the syntax is
+/// toml++'s to check.
 inline void check_toml_text(std::string_view text, const std::string& source_name) {
   const std::size_t n = text.size();
   long line = 1;
@@ -415,7 +417,12 @@ inline void check_toml_text(std::string_view text, const std::string& source_nam
         ++i;
       continue;
     }
-    if (c == '"' || c == '\'') { // a string: skip it (multi-line ones count their lines)
+    // A quote right after a bare value's character ("2'x") opens no string in TOML; toml++ reads
+    // it as part of that value, and so must the checks.
+    const bool opens_string =
+        (c == '"' || c == '\'') &&
+        !(i > 0 && (bare(text[i - 1]) || text[i - 1] == '+' || text[i - 1] == ':'));
+    if (opens_string) { // a string: skip it (multi-line ones count their lines)
       const bool triple = i + 2 < n && text[i + 1] == c && text[i + 2] == c;
       std::size_t j = i + (triple ? 3 : 1);
       while (j < n) {
