@@ -19,6 +19,14 @@ std::string message_of(const std::string& text) {
   }
   return "(accepted)";
 }
+
+/// The bytes of a saved libFuzzer input in tests/fuzz/regressions/.
+std::string artifact(const std::string& name) {
+  std::ifstream in(std::string(FDEM_SOURCE_DIR) + "/tests/fuzz/regressions/" + name,
+                   std::ios::binary);
+  REQUIRE(in);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
 } // namespace
 
 TEST_CASE("fuzz defect 1: a table header opening with a character no key can start ('[@]') is "
@@ -67,11 +75,7 @@ TEST_CASE("fuzz defect 3 (toml_parse_value_assert): a '}' where an array expects
   // parse_array() hands a '}' to parse_value(), which asserts it is not a value terminator
   // (TOML_ASSERT_ASSUME: undefined behaviour under NDEBUG). The reader now refuses a '}' whose
   // innermost open bracket is an array's '['.
-  const std::string artifact =
-      std::string(FDEM_SOURCE_DIR) + "/tests/fuzz/regressions/toml_parse_value_assert.toml";
-  std::ifstream in(artifact, std::ios::binary);
-  REQUIRE(in);
-  const std::string crash((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string crash = artifact("toml_parse_value_assert.toml");
   CHECK_THAT(message_of(crash), Contains("case.toml:8:14:") && Contains("'}' inside an array"));
   for (const std::string& line :
        {std::string("a = [[}"), std::string("a = [}"), std::string("a = [1, }"),
@@ -96,11 +100,7 @@ TEST_CASE("fuzz defect 4 (toml_quote_in_bare_value): a quote inside a bare value
   // skipped the U+FEDF after it, but toml++ reads "2'..." as one bare value and asks its whitespace
   // table about U+FEDF (TOML_UNREACHABLE, as in defect 2). A quote right after a bare value's
   // character opens no string now.
-  const std::string artifact =
-      std::string(FDEM_SOURCE_DIR) + "/tests/fuzz/regressions/toml_quote_in_bare_value.toml";
-  std::ifstream in(artifact, std::ios::binary);
-  REQUIRE(in);
-  const std::string crash((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string crash = artifact("toml_quote_in_bare_value.toml");
   CHECK_THAT(message_of(crash),
              Contains("case.toml:4:") && Contains("a non-ASCII character outside a string"));
   for (const std::string& line :
