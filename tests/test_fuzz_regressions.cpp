@@ -115,3 +115,19 @@ TEST_CASE("fuzz defect 4 (toml_quote_in_bare_value): a quote inside a bare value
                         "c = {d='\xc2\xb0'}\ne=\"\xc2\xb0\"\n"),
              !Contains("non-ASCII"));
 }
+
+TEST_CASE("fuzz defect 5 (toml_backslash_newline_non_ascii): a non-ASCII character right after a "
+          "line-ending backslash in a multi-line string is refused",
+          "[fuzz][scene_file]") {
+  // libFuzzer's fifth crash (artifact crash-50abab9e, kept in
+  // tests/fuzz/regressions/toml_backslash_newline_non_ascii.toml): after a line-ending backslash
+  // toml++ 3.3's parse_basic_string() trims the blank that follows by asking its whitespace
+  // table about each character, non-ASCII ones included (TOML_UNREACHABLE, as in defect 2).
+  CHECK_THAT(message_of(artifact("toml_backslash_newline_non_ascii.toml")),
+             Contains("a non-ASCII character right after a line-ending backslash"));
+  CHECK_THAT(message_of("name = \"x\"\nnote = \"\"\"a \\\n  \n  \xc2\xb0 b\"\"\"\n"),
+             Contains("case.toml:4:3:") && Contains("right after a line-ending backslash"));
+  // Non-ASCII elsewhere in a multi-line string, and after an escaped backslash, is TOML.
+  CHECK_THAT(message_of("name = \"x\"\nnote = \"\"\"a \\\n  b \xc2\xb0\n\\\\\n\xc2\xb0\"\"\"\n"),
+             !Contains("non-ASCII"));
+}

@@ -427,6 +427,26 @@ inline void check_toml_text(std::string_view text, const std::string& source_nam
       std::size_t j = i + (triple ? 3 : 1);
       while (j < n) {
         if (c == '"' && text[j] == '\\') {
+          // A line-ending backslash in a multi-line string: toml++ asks its whitespace table
+          // about the first character after the blank it trims (TOML_UNREACHABLE for most
+          // non-ASCII ones), so that character must be ASCII.
+          std::size_t k = j + 1;
+          while (triple && k < n && (text[k] == ' ' || text[k] == '\t' || text[k] == '\r'))
+            ++k;
+          if (triple && k < n && text[k] == '\n') {
+            for (;
+                 k < n && (text[k] == ' ' || text[k] == '\t' || text[k] == '\r' || text[k] == '\n');
+                 ++k)
+              if (text[k] == '\n') {
+                ++line;
+                line_start = k + 1;
+              }
+            if (k < n && static_cast<unsigned char>(text[k]) >= 0x80)
+              refuse(k, "a non-ASCII character right after a line-ending backslash in a "
+                        "multi-line string (start the line with an ASCII character)");
+            j = k;
+            continue;
+          }
           j += 2;
           continue;
         }
