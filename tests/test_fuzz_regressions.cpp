@@ -19,6 +19,14 @@ std::string message_of(const std::string& text) {
   }
   return "(accepted)";
 }
+
+/// The bytes of a saved libFuzzer input in tests/fuzz/regressions/.
+std::string artifact(const std::string& name) {
+  std::ifstream in(std::string(FDEM_SOURCE_DIR) + "/tests/fuzz/regressions/" + name,
+                   std::ios::binary);
+  REQUIRE(in);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
 } // namespace
 
 TEST_CASE("fuzz defect 1: a table header opening with a character no key can start ('[@]') is "
@@ -67,11 +75,7 @@ TEST_CASE("fuzz defect 3 (toml_parse_value_assert): a '}' where an array expects
   // parse_array() hands a '}' to parse_value(), which asserts it is not a value terminator
   // (TOML_ASSERT_ASSUME: undefined behaviour under NDEBUG). The reader now refuses a '}' whose
   // innermost open bracket is an array's '['.
-  const std::string artifact =
-      std::string(FDEM_SOURCE_DIR) + "/tests/fuzz/regressions/toml_parse_value_assert.toml";
-  std::ifstream in(artifact, std::ios::binary);
-  REQUIRE(in);
-  const std::string crash((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string crash = artifact("toml_parse_value_assert.toml");
   CHECK_THAT(message_of(crash), Contains("case.toml:8:14:") && Contains("'}' inside an array"));
   for (const std::string& line :
        {std::string("a = [[}"), std::string("a = [}"), std::string("a = [1, }"),
@@ -85,4 +89,45 @@ TEST_CASE("fuzz defect 3 (toml_parse_value_assert): a '}' where an array expects
   // TOML; they reach toml++ (which parses or refuses the rest on its own terms).
   CHECK_THAT(message_of("name = \"x\"\na = [{b = 1}, {c = [2]}] # [}\nd = \"[}\"\n"),
              !Contains("'}' inside an array"));
+}
+
+TEST_CASE("fuzz defect 4 (toml_quote_in_bare_value): a quote inside a bare value ('2'x') opens no "
+          "string, so a non-ASCII character after it is refused",
+          "[fuzz][scene_file]") {
+  // libFuzzer's fourth crash (artifact crash-26e287c0, kept in
+  // tests/fuzz/regressions/toml_quote_in_bare_value.toml: "dip_deg =
+  // 2'````0```N``XXX\xef\xbb\x9f"): the reader's check took the quote for the start of a string and
+  // skipped the U+FEDF after it, but toml++ reads "2'..." as one bare value and asks its whitespace
+  // table about U+FEDF (TOML_UNREACHABLE, as in defect 2). A quote right after a bare value's
+  // character opens no string now.
+  const std::string crash = artifact("toml_quote_in_bare_value.toml");
+  CHECK_THAT(message_of(crash),
+             Contains("case.toml:4:") && Contains("a non-ASCII character outside a string"));
+  for (const std::string& line :
+       {std::string("a = 2'x\xc2\xb0'"), std::string("a = 2\"x\xc3\xa9\""),
+        std::string("a = 1979-05-27T07:32:00'\xc2\xb0'"), std::string("a = +1'\xc2\xb0")}) {
+    INFO("line " << line);
+    CHECK_THAT(message_of("name = \"x\"\n" + line + "\n"),
+               Contains("case.toml:2:") && Contains("a non-ASCII character outside a string"));
+  }
+  // Quotes that do open strings: after '=', ',', '[', '{', '.' and spaces.
+  CHECK_THAT(message_of("name = \"d\xc3\xa9j\xc3\xa0\"\na.'b\xc2\xb0' = ['\xc2\xb0',\"\xc2\xb0\"]\n"
+                        "c = {d='\xc2\xb0'}\ne=\"\xc2\xb0\"\n"),
+             !Contains("non-ASCII"));
+}
+
+TEST_CASE("fuzz defect 5 (toml_backslash_newline_non_ascii): a non-ASCII character right after a "
+          "line-ending backslash in a multi-line string is refused",
+          "[fuzz][scene_file]") {
+  // libFuzzer's fifth crash (artifact crash-50abab9e, kept in
+  // tests/fuzz/regressions/toml_backslash_newline_non_ascii.toml): after a line-ending backslash
+  // toml++ 3.3's parse_basic_string() trims the blank that follows by asking its whitespace
+  // table about each character, non-ASCII ones included (TOML_UNREACHABLE, as in defect 2).
+  CHECK_THAT(message_of(artifact("toml_backslash_newline_non_ascii.toml")),
+             Contains("a non-ASCII character right after a line-ending backslash"));
+  CHECK_THAT(message_of("name = \"x\"\nnote = \"\"\"a \\\n  \n  \xc2\xb0 b\"\"\"\n"),
+             Contains("case.toml:4:3:") && Contains("right after a line-ending backslash"));
+  // Non-ASCII elsewhere in a multi-line string, and after an escaped backslash, is TOML.
+  CHECK_THAT(message_of("name = \"x\"\nnote = \"\"\"a \\\n  b \xc2\xb0\n\\\\\n\xc2\xb0\"\"\"\n"),
+             !Contains("non-ASCII"));
 }
