@@ -116,8 +116,8 @@ TEST_CASE("fuzz defect 4 (toml_quote_in_bare_value): a quote inside a bare value
              !Contains("non-ASCII"));
 }
 
-TEST_CASE("fuzz defect 5 (toml_backslash_newline_non_ascii): a non-ASCII character right after a "
-          "line-ending backslash in a multi-line string is refused",
+TEST_CASE("fuzz defects 5 and 6 (toml_backslash_newline_non_ascii, toml_backslash_non_ascii): a "
+          "non-ASCII character right after a backslash or a line-ending one is refused",
           "[fuzz][scene_file]") {
   // libFuzzer's fifth crash (artifact crash-50abab9e, kept in
   // tests/fuzz/regressions/toml_backslash_newline_non_ascii.toml): after a line-ending backslash
@@ -127,6 +127,17 @@ TEST_CASE("fuzz defect 5 (toml_backslash_newline_non_ascii): a non-ASCII charact
              Contains("a non-ASCII character right after a line-ending backslash"));
   CHECK_THAT(message_of("name = \"x\"\nnote = \"\"\"a \\\n  \n  \xc2\xb0 b\"\"\"\n"),
              Contains("case.toml:4:3:") && Contains("right after a line-ending backslash"));
+  // libFuzzer's sixth crash (artifact crash-a4bb66df, tests/fuzz/regressions/
+  // toml_backslash_non_ascii.toml): a backslash straight before a non-ASCII character, which
+  // toml++ puts to the same table in a multi-line string. No TOML escape is non-ASCII.
+  CHECK_THAT(message_of(artifact("toml_backslash_non_ascii.toml")),
+             Contains("a non-ASCII character right after a"));
+  for (const std::string& line :
+       {std::string("note = \"\"\"a\\\xc2\xb0\"\"\""), std::string("note = \"a\\\xc2\xb0\"")}) {
+    INFO("line " << line);
+    CHECK_THAT(message_of("name = \"x\"\n" + line + "\n"),
+               Contains("case.toml:2:") && Contains("right after a backslash in a string"));
+  }
   // Non-ASCII elsewhere in a multi-line string, and after an escaped backslash, is TOML.
   CHECK_THAT(message_of("name = \"x\"\nnote = \"\"\"a \\\n  b \xc2\xb0\n\\\\\n\xc2\xb0\"\"\"\n"),
              !Contains("non-ASCII"));

@@ -427,6 +427,11 @@ inline void check_toml_text(std::string_view text, const std::string& source_nam
       std::size_t j = i + (triple ? 3 : 1);
       while (j < n) {
         if (c == '"' && text[j] == '\\') {
+          // toml++ asks its whitespace table about the character after a backslash in a
+          // multi-line string (TOML_UNREACHABLE for most non-ASCII ones); no escape is non-ASCII.
+          if (j + 1 < n && static_cast<unsigned char>(text[j + 1]) >= 0x80)
+            refuse(j + 1, "a non-ASCII character right after a backslash in a string (TOML's "
+                          "escapes are \\b \\t \\n \\f \\r \\\" \\\\ \\u and \\U)");
           // A line-ending backslash in a multi-line string: toml++ asks its whitespace table
           // about the first character after the blank it trims (TOML_UNREACHABLE for most
           // non-ASCII ones), so that character must be ASCII.
