@@ -35,9 +35,8 @@ TEST_CASE("fuzz defect 1: a table header opening with a character no key can sta
   // libFuzzer's first crash (artifact crash-b621b5b3, "[\x01\0\0\x01[sets]]"): toml++ 3.3's
   // parse_key() asserts that a header starts with a key character (TOML_ASSERT_ASSUME: undefined
   // behaviour under NDEBUG). The reader now refuses such a header with its line and column.
-  for (const std::string& header :
-       {std::string("[@]"), std::string("[[@]]"), std::string("[=]"), std::string("[.a]"),
-        std::string("[\x01]"), std::string("[\x7f]"), std::string("[ ]"), std::string("[")}) {
+  for (const std::string& header : {std::string("[@]"), std::string("[[@]]"), std::string("[=]"),
+                                    std::string("[.a]"), std::string("[ ]"), std::string("[")}) {
     INFO("header " << header);
     const std::string text = "name = \"x\"\n" + header + "\nb = 1\n";
     CHECK_THAT(message_of(text),
@@ -141,4 +140,28 @@ TEST_CASE("fuzz defects 5 and 6 (toml_backslash_newline_non_ascii, toml_backslas
   // Non-ASCII elsewhere in a multi-line string, and after an escaped backslash, is TOML.
   CHECK_THAT(message_of("name = \"x\"\nnote = \"\"\"a \\\n  b \xc2\xb0\n\\\\\n\xc2\xb0\"\"\"\n"),
              !Contains("non-ASCII"));
+}
+
+TEST_CASE("fuzz defect 7 (toml_control_character): a control character anywhere in the text is "
+          "refused with its line and column",
+          "[fuzz][scene_file]") {
+  // libFuzzer's seventh crash (artifact crash-ea88f1cb, kept in
+  // tests/fuzz/regressions/toml_control_character.toml: "on_deg = -0" followed by NULs, a quote
+  // and a non-ASCII character): toml++ 3.3 read the NULs as part of the value, the reader's
+  // checks took the quote to open a string, and parse_value() put the non-ASCII character to its
+  // whitespace table (TOML_UNREACHABLE, as in defect 2). TOML 1.0 allows no control character
+  // but tab, line feed and carriage return, in strings and comments too, so none reaches toml++.
+  CHECK_THAT(message_of(artifact("toml_control_character.toml")),
+             Contains("case.toml:1:12:") && Contains("a control character (U+0000)"));
+  for (const std::string& line :
+       {std::string("a = 1\x01"), std::string("c = 2 \x7f"),
+        std::string("note = \"a\x02"
+                    "b\""),
+        std::string("# a comment \x1b[0m"), std::string("b = \"\"\"x\x03\"\"\"")}) {
+    INFO("line " << line);
+    CHECK_THAT(message_of("name = \"x\"\n" + line + "\n"),
+               Contains("case.toml:2:") && Contains("a control character (U+00"));
+  }
+  // Tabs and CRLF line ends stay allowed.
+  CHECK_THAT(message_of("name = \"x\"\r\nnote\t=\t\"a\tb\"\r\n"), !Contains("control character"));
 }

@@ -14,6 +14,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <limits>
 #include <memory>
 #include <optional>
@@ -487,6 +488,23 @@ inline void check_toml_text(std::string_view text, const std::string& source_nam
       refuse(i, "'}' inside an array (an array holds values separated by ',' and ends with ']')");
     if (c == '[' || c == '{') open.push_back(c);
     if ((c == ']' || c == '}') && !open.empty()) open.pop_back();
+  }
+  // TOML 1.0 allows no control character but tab, line feed and carriage return anywhere
+  // (strings and comments included), and toml++'s lexer disagrees with the checks above about
+  // where a value ends when one sits inside it (libFuzzer's seventh crash: NULs after a number).
+  for (std::size_t i = 0, l = 1, l0 = 0; i < n; ++i) {
+    const auto u = static_cast<unsigned char>(text[i]);
+    if (u == '\n') {
+      ++l;
+      l0 = i + 1;
+    } else if ((u < 0x20 && u != '\t' && u != '\r') || u == 0x7f) {
+      line = static_cast<long>(l);
+      line_start = l0;
+      char code[8];
+      std::snprintf(code, sizeof code, "U+%04X", static_cast<unsigned>(u));
+      refuse(i, std::string("a control character (") + code +
+                    ") in the text (TOML allows only tab, line feed and carriage return)");
+    }
   }
 }
 
