@@ -158,5 +158,17 @@ if(FDEM_BUILD_TESTS)
       fos ${test_scenes}/bad_fos_range.toml)
     fdem_runner_test(fos.bad_stage 2 "--stage 99 is beyond the plan"
       fos ${test_scenes}/small_slope.toml --stage 99)
+    # Per-stage output as a user sees it: a progress line per stage (stderr not a terminal),
+    # --quiet silent, a ParaView step per stage a search visits (tests/cli/check_runner_stages.py).
+    find_package(Python3 COMPONENTS Interpreter REQUIRED)
+    add_test(NAME runner.stages_progress_vtk
+      COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/cli/check_runner_stages.py
+              $<TARGET_FILE:fdem_runner> ${test_scenes}/small_slope.toml
+              ${CMAKE_CURRENT_BINARY_DIR}/runner_tests/stages_progress_vtk)
+    set_tests_properties(runner.stages_progress_vtk PROPERTIES TIMEOUT 600)
+    fdem_runner_test(run.bad_progress_env 2 "FDEM_PROGRESS_AFTER_S = 'soon' is invalid"
+      run ${test_scenes}/small_slope.toml)
+    set_tests_properties(runner.run.bad_progress_env PROPERTIES
+      ENVIRONMENT FDEM_PROGRESS_AFTER_S=soon)
   endif()
 endif()

@@ -55,13 +55,9 @@ template <class Space> void report(const fdem::io::scene_document& doc, const ru
 void add_check_command(CLI::App& app, runner_context& ctx, int& exit_status) {
   auto* cmd = app.add_subcommand("check", "validate a scene and print what a run would use");
   add_common_options(*cmd, ctx);
-  cmd->callback([&ctx, &exit_status] {
-    exit_status = guarded("check", [&ctx] {
-      const auto doc = load_scene(ctx);
-      dispatch(doc.scene,
-               [&](auto space, auto, auto) { report<typename decltype(space)::type>(doc, ctx); });
-      return static_cast<int>(exit_ok);
-    });
+  on_scene(*cmd, ctx, exit_status, "check", [&ctx](const auto& doc, auto space, auto, auto) {
+    report<typename decltype(space)::type>(doc, ctx);
+    return exit_ok;
   });
 }
 

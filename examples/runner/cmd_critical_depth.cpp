@@ -11,14 +11,17 @@ template <class Space, class Law, class Damping>
 int search(const fdem::io::scene_document& doc, runner_context& ctx) {
   const auto& s = doc.scene;
   progress_line line(ctx.quiet);
-  stage_status status;
   auto p = prepare<Space>(s);
-  progress_stepper<Law, Damping> st(fdem::scene_stepper<Law, Damping>(s), line, status);
+  line.plan(fdem::critical_depth_stage_estimate(p),
+            s.excavation.kind != fdem::excavation_spec::polygons);
+  progress_stepper<Law, Damping> st(fdem::scene_stepper<Law, Damping>(s), line);
   if (!ctx.quiet)
     std::cerr << "fdem critical-depth: " << s.name << ": " << combination_text(s) << ", "
               << p.sm.model.num_blocks() << " blocks, " << p.sm.model.num_contacts()
               << " contacts\n";
-  const auto r = fdem::critical_depth(p, st);
+  // Every stage the search runs is a ParaView step (time = depth; a revisited depth shows its
+  // last visit); the search ends restored to Ds's state, which its last visit wrote.
+  const auto r = fdem::critical_depth(p, st, stage_reporter{ctx, line, s.name});
   line.finish();
   const double wall = ctx.clock.seconds();
 
@@ -38,7 +41,6 @@ int search(const fdem::io::scene_document& doc, runner_context& ctx) {
   j.sub("stages", stage_verdicts(r.history));
   j.num("wall_seconds", wall);
   const std::string csv = write_result(ctx, "critical_depth.csv", stage_csv(r.history));
-  write_vtk_state(ctx, s.name, p.sm.model, r.depth, "Ds");
   const std::string js = write_result(ctx, "critical_depth.json", j.text() + "\n");
 
   std::ostringstream os;
@@ -47,9 +49,8 @@ int search(const fdem::io::scene_document& doc, runner_context& ctx) {
        << "] m): " << r.reason << "\n";
   else
     os << "no critical depth: " << r.reason << "\n";
-  os << "stages " << r.stages << ", steps " << r.steps << ", wall " << wall << " s\n"
-     << "results " << csv << ", " << js << "\n";
-  std::cout << os.str();
+  os << "stages " << r.stages << ", steps " << r.steps << "\n";
+  print_report(os, wall, {csv, js});
   return r.found ? exit_ok : exit_no_answer;
 }
 
@@ -59,15 +60,11 @@ void add_critical_depth_command(CLI::App& app, runner_context& ctx, int& exit_st
   auto* cmd = app.add_subcommand("critical-depth",
                                  "the critical excavation depth Ds of a scene, with its bracket");
   add_common_options(*cmd, ctx);
-  cmd->callback([&ctx, &exit_status] {
-    exit_status = guarded("critical-depth", [&ctx] {
-      const auto doc = load_scene(ctx);
-      return dispatch(doc.scene, [&](auto space, auto law, auto damping) {
-        return search<typename decltype(space)::type, typename decltype(law)::type,
-                      typename decltype(damping)::type>(doc, ctx);
-      });
-    });
-  });
+  on_scene(*cmd, ctx, exit_status, "critical-depth",
+           [&ctx](const auto& doc, auto space, auto law, auto damping) {
+             return search<typename decltype(space)::type, typename decltype(law)::type,
+                           typename decltype(damping)::type>(doc, ctx);
+           });
 }
 
 } // namespace runner

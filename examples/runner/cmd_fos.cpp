@@ -67,23 +67,11 @@ int fos(const fdem::io::scene_document& doc, const fos_request& rq, runner_conte
   const int target = target_stage(s, rq);
   const auto plan = fdem::excavation_plan_of(s);
   progress_line line(ctx.quiet);
-  stage_status status;
-  status.stages_planned = target + 1;
-
-  // Runs stages 0..upto on a fresh model; returns the records (stops at the first failure).
+  line.plan(target + 1, false);
+  // Stages 0..upto on a fresh model, stopping at the first failure.
   auto run_to = [&](fdem::prepared_scene<Space>& p, int upto) {
-    progress_stepper<Law, Damping> st(fdem::scene_stepper<Law, Damping>(s), line, status);
-    std::vector<fdem::stage_record> out;
-    for (int k = 0; k <= upto; ++k) {
-      const double d = k == 0 ? 0.0 : plan[static_cast<std::size_t>(k - 1)].depth;
-      status.depth = d;
-      out.push_back(k == 0
-                        ? fdem::run_stage(p.sm, st, 0.0, fdem::stage_region{}, p.relax)
-                        : fdem::run_stage(p.sm, st, d, plan[static_cast<std::size_t>(k - 1)].region,
-                                          p.relax));
-      if (out.back().relax.verdict != fdem::verdict::stable) break;
-    }
-    return out;
+    progress_stepper<Law, Damping> st(fdem::scene_stepper<Law, Damping>(s), line);
+    return fdem::run_stages(p, st, stage_reporter{ctx, line, s.name}, true, upto);
   };
   auto p = prepare<Space>(s);
   if (!ctx.quiet)
@@ -102,7 +90,7 @@ int fos(const fdem::io::scene_document& doc, const fos_request& rq, runner_conte
     }
     --used;
     p = prepare<Space>(s);
-    status.stages_planned = used + 1;
+    line.plan(static_cast<int>(history.size()) + used + 1, false); // the rerun counts on
     run_to(p, used);
   }
   line.finish();
@@ -167,9 +155,8 @@ int fos(const fdem::io::scene_document& doc, const fos_request& rq, runner_conte
        << "]) at depth " << depth << " m: " << r.reason << "\n";
   else
     os << "no factor of safety: " << r.reason << "\n";
-  os << "trials " << r.trials << ", moving blocks " << r.failure.moving_blocks.size() << ", wall "
-     << wall << " s\nresults " << csv << ", " << js << "\n";
-  std::cout << os.str();
+  os << "trials " << r.trials << ", moving blocks " << r.failure.moving_blocks.size() << "\n";
+  print_report(os, wall, {csv, js});
   return r.found ? exit_ok : exit_no_answer;
 }
 
@@ -189,15 +176,11 @@ void add_fos_command(CLI::App& app, runner_context& ctx, int& exit_status) {
       ->excludes(stage);
   cmd->add_option("--tolerance", rq.tolerance, "width of the F bracket (overrides [fos])")
       ->check(CLI::PositiveNumber);
-  cmd->callback([&ctx, &exit_status] {
-    exit_status = guarded("fos", [&ctx] {
-      const auto doc = load_scene(ctx);
-      return dispatch(doc.scene, [&](auto space, auto law, auto damping) {
-        return fos<typename decltype(space)::type, typename decltype(law)::type,
-                   typename decltype(damping)::type>(doc, rq, ctx);
-      });
-    });
-  });
+  on_scene(*cmd, ctx, exit_status, "fos",
+           [&ctx](const auto& doc, auto space, auto law, auto damping) {
+             return fos<typename decltype(space)::type, typename decltype(law)::type,
+                        typename decltype(damping)::type>(doc, rq, ctx);
+           });
 }
 
 } // namespace runner

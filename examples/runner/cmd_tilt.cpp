@@ -92,8 +92,7 @@ int tilt(const fdem::io::tilt_document& doc, runner_context& ctx) {
     os << doc.name << ": no failure up to " << degrees(r.last_stable) << " deg (" << r.reason
        << ")\n";
   if (doc.fresh_check && r.failed) os << "fresh-model bisection: " << degrees(fresh) << " deg\n";
-  os << "wall " << wall << " s\nresults " << a << ", " << b << ", " << c << "\n";
-  std::cout << os.str();
+  print_report(os, wall, {a, b, c});
   return r.failed ? exit_ok : exit_no_answer;
 }
 

@@ -25,6 +25,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <functional>
 #include <iomanip>
 #include <iostream>
@@ -181,26 +182,56 @@ template <class Space> fdem::prepared_scene<Space> prepare(const fdem::scene& s)
 // ---- progress
 // ------------------------------------------------------------------------------------
 
-/// A progress line on stderr, shown once a run has taken a second and refreshed at most twice a
-/// second (in place on a terminal, a new line every 5 s otherwise); silent with --quiet.
+/// The progress line on stderr of a staged run: stage k of n, its depth, its steps (and the run's),
+/// the unbalanced-force ratio at the last check, elapsed time and ETA. Shown once the run has
+/// taken a second; on a terminal one line refreshed in place at most twice a second, otherwise
+/// (a log, a pipe) one line per finished stage; nothing with --quiet. The ETA is the mean wall
+/// time of the stages finished so far times the stages left, less the time the current stage has
+/// run (stages differ: a failing one runs to its failure distance, so it is a rough figure).
+/// n is the plan's stage count, or for a search its estimate (search_stage_estimate: the
+/// coarse stages to the deepest depth and one bracket's refinement), shown as "~n"; a search
+/// that stops early beats its ETA.
 class progress_line {
 public:
-  explicit progress_line(bool quiet) : quiet_(quiet), tty_(::isatty(2) != 0) {}
-  /// Shows `text` (with the elapsed time) if it is time to.
-  void show(const std::string& text) {
-    if (quiet_) return;
+  /// FDEM_PROGRESS_AFTER_S (seconds >= 0, default 1) moves the one-second threshold (tests: 0).
+  explicit progress_line(bool quiet)
+      : quiet_(quiet), tty_(::isatty(2) != 0), after_(threshold_from_environment()) {}
+  /// The stages the run will take (`estimated`: a search's estimate, not a count).
+  void plan(int stages, bool estimated) {
+    stages_ = stages;
+    estimated_ = estimated;
+  }
+  /// A stage at `depth` [m] begins.
+  void stage_starts(double depth) {
+    ++stage_;
+    depth_ = depth;
+    stage_steps_ = 0;
+    ratio_ = NAN;
+    if (stage_ == 1) first_began_ = clock_.seconds();
+  }
+  /// Whether a refresh is due now (the caller then computes the ratio and calls stepped()).
+  bool due() const {
+    if (quiet_ || !tty_) return false;
     const double t = clock_.seconds();
-    if (t < 1.0 || t - last_ < (tty_ ? 0.5 : 5.0)) return;
-    last_ = t;
-    std::ostringstream os;
-    os.setf(std::ios::fixed);
-    os.precision(1);
-    os << text << ", elapsed " << t << " s";
+    return t >= after_ && t - last_ >= 0.5;
+  }
+  /// `n` steps more of the current stage; `ratio` the force ratio now (NaN: not computed).
+  void stepped(long n, double ratio) {
+    stage_steps_ += n;
+    total_steps_ += n;
+    if (std::isfinite(ratio)) ratio_ = ratio;
+    if (due()) show(text(), false);
+  }
+  /// The stage just finished with `r` (its verdict and final force ratio).
+  void stage_ends(const fdem::stage_record& r) {
+    ratio_ = r.relax.ratio;
+    ++finished_;
+    finished_seconds_ = clock_.seconds();
+    if (quiet_ || finished_seconds_ < after_) return;
     if (tty_)
-      std::cerr << "\r" << os.str() << "\033[K" << std::flush;
+      show(text(), false);
     else
-      std::cerr << os.str() << "\n";
-    shown_ = true;
+      show(text() + ": " + fdem::to_string(r.relax.verdict), true);
   }
   /// Ends the line (before other output on stderr).
   void finish() {
@@ -208,48 +239,72 @@ public:
     shown_ = false;
   }
   double seconds() const { return clock_.seconds(); }
+  /// What the line says now (without the elapsed time and ETA when `clock` is false: tests).
+  std::string text(bool clock = true) const {
+    std::ostringstream os;
+    os << "stage " << stage_;
+    if (stages_ > 0) os << " of " << (estimated_ ? "~" : "") << stages_;
+    if (std::isfinite(depth_)) os << ", depth " << depth_ << " m";
+    os << ", steps " << stage_steps_ << " (total " << total_steps_ << ")";
+    if (std::isfinite(ratio_)) os << ", force ratio " << std::setprecision(2) << ratio_;
+    if (!clock) return os.str();
+    os.setf(std::ios::fixed);
+    const double t = clock_.seconds();
+    os << std::setprecision(1) << ", elapsed " << t << " s";
+    if (stages_ > 0 && finished_ > 0) {
+      const double per = (finished_seconds_ - first_began_) / finished_;
+      const int left = std::max(stages_ - finished_, stage_ > finished_ ? 1 : 0);
+      os << std::setprecision(0) << ", ETA " << std::max(0.0, per * left - (t - finished_seconds_))
+         << " s";
+    }
+    return os.str();
+  }
 
 private:
+  static double threshold_from_environment() {
+    const char* text = std::getenv("FDEM_PROGRESS_AFTER_S");
+    if (!text) return 1.0;
+    char* end = nullptr;
+    const double v = std::strtod(text, &end);
+    if (end == text || *end != '\0' || !std::isfinite(v) || v < 0)
+      throw fdem::invalid_parameter(std::string("fdem: FDEM_PROGRESS_AFTER_S = '") + text +
+                                    "' is invalid: must be a number of seconds >= 0");
+    return v;
+  }
+  void show(const std::string& line, bool new_line) {
+    last_ = clock_.seconds();
+    if (tty_ && !new_line)
+      std::cerr << "\r" << line << "\033[K" << std::flush;
+    else
+      std::cerr << line << "\n";
+    shown_ = tty_;
+  }
   bool quiet_, tty_;
-  bool shown_ = false;
-  double last_ = -1e9;
+  double after_;
+  bool shown_ = false, estimated_ = false;
+  int stages_ = 0, stage_ = 0, finished_ = 0;
+  double depth_ = NAN, ratio_ = NAN, last_ = -1e9, first_began_ = 0, finished_seconds_ = 0;
+  long stage_steps_ = 0, total_steps_ = 0;
   example::stopwatch clock_;
 };
 
-/// What the progress line says about the stage under way.
-struct stage_status {
-  int stage = 0;          ///< relaxations begun (1-based)
-  int stages_planned = 0; ///< 0 = not known ahead (a search)
-  double depth = NAN;     ///< [m] of the stage under way, NaN = not known
-  long stage_steps = 0;
-  long total_steps = 0;
-  double ratio = NAN; ///< unbalanced-force ratio at the last check
-};
-
-/// The compiled stepper with a progress line: counts relaxations (reset()) and steps, and
-/// reports them with the force ratio of the last check.
+/// The compiled stepper reporting its steps to a progress line (and, when the line is due, the
+/// force ratio it would show); it steps exactly as the stepper it wraps.
 template <class Law, class Damping>
 class progress_stepper : public fdem::dynamic_relaxation<Law, Damping> {
   using base = fdem::dynamic_relaxation<Law, Damping>;
 
 public:
-  progress_stepper(base b, progress_line& line, stage_status& status)
-      : base(std::move(b)), line_(&line), status_(&status) {}
-  void reset() {
-    base::reset();
-    ++status_->stage;
-    status_->stage_steps = 0;
-  }
+  progress_stepper(base b, progress_line& line) : base(std::move(b)), line_(&line) {}
   template <class Model, class Hook = fdem::no_hook>
   void do_steps(Model& m, double dt, long n, Hook&& hook = {}, bool diagnose = false) {
     base::do_steps(m, dt, n, std::forward<Hook>(hook), diagnose);
-    status_->stage_steps += n;
-    status_->total_steps += n;
-    if (diagnose && (status_->stage_steps % 1000 == 0)) status_->ratio = ratio(m);
-    line_->show(text());
+    line_->stepped(n, diagnose && line_->due() ? ratio(m) : NAN);
   }
 
 private:
+  /// relax()'s unbalanced-force ratio without the moments: the worst free block's force over
+  /// the mean free weight.
   template <class Model> double ratio(const Model& m) const {
     const auto& dg = this->diagnostics();
     double worst = 0;
@@ -258,24 +313,79 @@ private:
     const double ref = m.mean_free_weight();
     return ref > 0 ? std::sqrt(worst) / ref : NAN;
   }
-  std::string text() const {
-    const auto& s = *status_;
-    std::ostringstream os;
-    os << "stage " << s.stage;
-    if (s.stages_planned > 0) os << " of " << s.stages_planned;
-    if (std::isfinite(s.depth)) os << ", depth " << s.depth << " m";
-    os << ", steps " << s.stage_steps << " (total " << s.total_steps << ")";
-    if (std::isfinite(s.ratio)) os << ", force ratio " << std::setprecision(2) << s.ratio;
-    if (s.stages_planned > 0 && s.stage > 1) {
-      const double per = line_->seconds() / (s.stage - 1);
-      os.setf(std::ios::fixed);
-      os << std::setprecision(0) << ", ETA " << per * (s.stages_planned - s.stage + 1) << " s";
-    }
-    return os.str();
-  }
   progress_line* line_;
-  stage_status* status_;
 };
+
+#if FDEM_RUNNER_HAS_VTK
+/// Writes the model's state as one ParaView stage (DIR/vtk/<name>_*.vtu|vtp, .pvd collections):
+/// time = `depth`; a later stage at the same depth replaces that entry.
+template <class Model>
+void write_vtk_state(const runner_context& ctx, const std::string& name, const Model& m,
+                     double depth, const std::string& label) {
+  if (!ctx.vtk) return;
+  static std::unique_ptr<fdem::io::vtk_writer> writer;
+  if (!writer) {
+    fdem::io::make_directories(ctx.out + "/vtk");
+    writer = std::make_unique<fdem::io::vtk_writer>(ctx.out + "/vtk", name);
+  }
+  writer->write_stage(m, depth, label);
+}
+#else
+template <class Model>
+void write_vtk_state(const runner_context&, const std::string&, const Model&, double,
+                     const std::string&) {}
+#endif
+
+/// The stage observer of a scene run (fdem::no_stage_observer's contract): moves the progress
+/// line from stage to stage and, with --vtk, writes each stage's end state as a ParaView step.
+struct stage_reporter {
+  const runner_context& ctx;
+  progress_line& line;
+  std::string name; ///< the scene's: the ParaView files' base name
+  void stage_starts(double depth) { line.stage_starts(depth); }
+  template <class Model> void operator()(const fdem::stage_record& r, const Model& m) {
+    line.stage_ends(r);
+    write_vtk_state(ctx, name, m, r.depth, fdem::to_string(r.relax.verdict));
+  }
+};
+
+/// Runs a subcommand body, mapping exceptions to exit codes: bad input (a refused scene or
+/// parameter) 2, anything else (an I/O error, a model that could not run) 1.
+inline int guarded(const char* command, const std::function<int()>& body) {
+  try {
+    return body();
+  } catch (const fdem::invalid_parameter& e) {
+    std::cerr << "fdem " << command << ": " << e.what() << "\n";
+    return exit_bad_input;
+  } catch (const std::exception& e) {
+    std::cerr << "fdem " << command << ": " << e.what() << "\n";
+    return exit_no_answer;
+  }
+}
+
+/// Registers `cmd`'s callback: load the scene, dispatch it onto its compiled combination and
+/// call `body(doc, tag<Space>, tag<Law>, tag<Damping>)`, its exit code the subcommand's.
+template <class Body>
+void on_scene(CLI::App& cmd, runner_context& ctx, int& exit_status, const char* name, Body body) {
+  cmd.callback([&ctx, &exit_status, name, body] {
+    exit_status = guarded(name, [&] {
+      const auto doc = load_scene(ctx);
+      return dispatch(doc.scene, [&](auto space, auto law, auto damping) {
+        return static_cast<int>(body(doc, space, law, damping));
+      });
+    });
+  });
+}
+
+/// Prints a subcommand's report on stdout, ending with its wall time and the files written.
+inline void print_report(std::ostringstream& os, double wall,
+                         const std::vector<std::string>& files) {
+  os << "wall " << wall << " s\nresults ";
+  for (std::size_t k = 0; k < files.size(); ++k)
+    os << (k ? ", " : "") << files[k];
+  os << "\n";
+  std::cout << os.str();
+}
 
 // ---- JSON and CSV
 // --------------------------------------------------------------------------------
@@ -389,39 +499,6 @@ inline json stage_verdicts(const std::vector<fdem::stage_record>& history) {
     a.add("", e.text());
   }
   return a;
-}
-
-#if FDEM_RUNNER_HAS_VTK
-/// Writes the model's state as one ParaView stage (DIR/vtk/<name>_*.vtu|vtp, .pvd collections).
-template <class Model>
-void write_vtk_state(const runner_context& ctx, const std::string& name, const Model& m,
-                     double depth, const std::string& label) {
-  if (!ctx.vtk) return;
-  static std::unique_ptr<fdem::io::vtk_writer> writer;
-  if (!writer) {
-    fdem::io::make_directories(ctx.out + "/vtk");
-    writer = std::make_unique<fdem::io::vtk_writer>(ctx.out + "/vtk", name);
-  }
-  writer->write_stage(m, depth, label);
-}
-#else
-template <class Model>
-void write_vtk_state(const runner_context&, const std::string&, const Model&, double,
-                     const std::string&) {}
-#endif
-
-/// Runs a subcommand body, mapping exceptions to exit codes: bad input (a refused scene or
-/// parameter) 2, anything else (an I/O error, a model that could not run) 1.
-inline int guarded(const char* command, const std::function<int()>& body) {
-  try {
-    return body();
-  } catch (const fdem::invalid_parameter& e) {
-    std::cerr << "fdem " << command << ": " << e.what() << "\n";
-    return exit_bad_input;
-  } catch (const std::exception& e) {
-    std::cerr << "fdem " << command << ": " << e.what() << "\n";
-    return exit_no_answer;
-  }
 }
 
 } // namespace runner

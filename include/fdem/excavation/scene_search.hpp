@@ -65,18 +65,54 @@ prepared_scene<Space, T> prepare_scene(const scene& s, const Rule& rule = Rule{}
           std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()};
 }
 
+/// Runs the scene's plan stage by stage (depth 0 first: the unexcavated scene under gravity) up
+/// to plan stage `last` (-1: the whole plan; 0: depth 0 only), never stopping at a failure unless
+/// `stop_at_failure`; `observe` (no_stage_observer's contract) sees each stage at its end state
+/// (a snapshot of it is `model.save()`).
+template <class Space, class T, class Stepper, class Observer = no_stage_observer>
+std::vector<stage_record> run_stages(prepared_scene<Space, T>& p, Stepper& st,
+                                     Observer&& observe = Observer{}, bool stop_at_failure = false,
+                                     int last = -1) {
+  std::vector<stage_record> out;
+  const auto& model = p.sm.model;
+  auto stage = [&](double depth, const stage_region& region) {
+    detail::announce_stage(observe, depth);
+    out.push_back(run_stage(p.sm, st, depth, region, p.relax));
+    detail::report_stage(observe, out.back(), model);
+    return !stop_at_failure || out.back().relax.verdict == verdict::stable;
+  };
+  if (!stage(0.0, stage_region{})) return out;
+  const auto plan = excavation_plan_of(p.sm.scene);
+  const std::size_t n = last < 0 ? plan.size() : std::min(plan.size(), std::size_t(last));
+  for (std::size_t k = 0; k < n; ++k)
+    if (!stage(plan[k].depth, plan[k].region)) break;
+  return out;
+}
+
+/// The stages a scene's critical-depth search runs when its first failure closes the bracket
+/// (search_stage_estimate; a polygon plan: its stages and depth 0): a progress line's n.
+template <class Space, class T>
+int critical_depth_stage_estimate(const prepared_scene<Space, T>& p) {
+  const scene& s = p.sm.scene;
+  if (s.excavation.kind == excavation_spec::polygons)
+    return static_cast<int>(excavation_plan_of(s).size()) + 1;
+  return search_stage_estimate(p.sm, search_options(s, p.relax));
+}
+
 /// The critical depth of a prepared scene: find_critical_depth with the scene's search, or for
 /// a polygon excavation its stages in order until the first that is not stable (Ds is the last
-/// stable stage's label, the bracket up to the failed one's).
-template <class Space, class T, class Stepper>
-critical_depth_result critical_depth(prepared_scene<Space, T>& p, Stepper& st) {
+/// stable stage's label, the bracket up to the failed one's). `observe` sees every stage run
+/// (no_stage_observer's contract).
+template <class Space, class T, class Stepper, class Observer = no_stage_observer>
+critical_depth_result critical_depth(prepared_scene<Space, T>& p, Stepper& st,
+                                     Observer&& observe = Observer{}) {
   const scene& s = p.sm.scene;
   if (s.excavation.kind != excavation_spec::polygons)
-    return find_critical_depth(p.sm, st, search_options(s, p.relax));
+    return find_critical_depth(p.sm, st, search_options(s, p.relax),
+                               std::forward<Observer>(observe));
   const auto t0 = std::chrono::steady_clock::now();
   critical_depth_result res;
-  const auto plan = excavation_plan_of(s);
-  const auto history = run_plan(p.sm, st, plan, p.relax);
+  const auto history = run_stages(p, st, std::forward<Observer>(observe), true);
   for (const auto& r : history) {
     res.steps += r.relax.steps;
     ++res.stages;
@@ -121,24 +157,6 @@ scene_depth<Space, T> critical_depth(const scene& s) {
   out.contacts = p.sm.model.num_contacts();
   out.build_seconds = p.build_seconds;
   out.result = critical_depth(p, st);
-  return out;
-}
-
-/// Runs the scene's plan stage by stage (depth 0 first: the unexcavated scene under gravity),
-/// never stopping at a failure unless `stop_at_failure`, and calls `after(record, model)` after
-/// each stage, at the stage's end state (a snapshot of it is `model.save()`).
-template <class Space, class T, class Stepper, class After>
-std::vector<stage_record> run_stages(prepared_scene<Space, T>& p, Stepper& st, After&& after,
-                                     bool stop_at_failure = false) {
-  std::vector<stage_record> out;
-  out.push_back(run_stage(p.sm, st, 0.0, stage_region{}, p.relax));
-  after(out.back(), p.sm.model);
-  if (stop_at_failure && out.back().relax.verdict != verdict::stable) return out;
-  for (const auto& stage : excavation_plan_of(p.sm.scene)) {
-    out.push_back(run_stage(p.sm, st, stage.depth, stage.region, p.relax));
-    after(out.back(), p.sm.model);
-    if (stop_at_failure && out.back().relax.verdict != verdict::stable) break;
-  }
   return out;
 }
 

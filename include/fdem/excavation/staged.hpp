@@ -30,7 +30,30 @@ struct stage_record {
   double monitor_displacement = 0; ///< total displacement of the monitored block [m], if any
 };
 
+/// The stage observer a search or a run has when none is given: does nothing, compiles to nothing.
+/// An observer is called as `observe(record, model)` (both const) after every stage relaxed, at
+/// the stage's end state; one with a member `stage_starts(double depth)` is also told each
+/// stage's depth before the stage begins. Observers only look: they cannot change a run.
+struct no_stage_observer {
+  template <class Model> void operator()(const stage_record&, const Model&) const {}
+};
+
 namespace detail {
+template <class Observer, class = void> struct announces_stages : std::false_type {};
+template <class Observer>
+struct announces_stages<Observer,
+                        std::void_t<decltype(std::declval<Observer&>().stage_starts(0.0))>>
+    : std::true_type {};
+/// Tells `observe` that a stage at `depth` begins, if it wants to know.
+template <class Observer> void announce_stage(Observer& observe, double depth) {
+  if constexpr (announces_stages<Observer>::value) observe.stage_starts(depth);
+}
+/// Shows `observe` the stage just finished (nothing for no_stage_observer).
+template <class Observer, class Model>
+void report_stage(Observer& observe, const stage_record& r, const Model& m) {
+  if constexpr (!std::is_same_v<std::decay_t<Observer>, no_stage_observer>) observe(r, m);
+}
+
 template <class SM, class Region> int remove_in(SM& sm, const Region& region) {
   std::vector<int> out;
   for (int b = 0; b < sm.model.num_blocks(); ++b)
@@ -247,13 +270,34 @@ inline critical_depth_result get_result(io::byte_reader& r) {
 
 } // namespace detail
 
+/// The stages a search runs when its first failure closes the bracket (for a progress line's
+/// "stage k of n", not a limit): depth 0, the coarse stages to the deepest stage, and one
+/// bracket's refinement (a march: (march_back + 1) step / resolution stages from the oldest kept
+/// stable state; a bisection: log2(step / resolution)). A march that holds where the coarse
+/// stage failed marches on and runs more.
+template <class SM> int search_stage_estimate(const SM& sm, const critical_depth_options& opt) {
+  opt.validate();
+  const double deepest = detail::deepest_stage(sm, opt);
+  const double top = opt.max_depth > 0 ? std::min(opt.max_depth, deepest) : deepest;
+  const double coarse = std::ceil(top / opt.step - 1e-9);
+  double refine = 0;
+  if (opt.step > opt.resolution + 1e-9)
+    refine = opt.refine == critical_depth_options::march
+                 ? std::ceil((opt.march_back + 1) * opt.step / opt.resolution - 1e-9)
+                 : std::ceil(std::log2(opt.step / opt.resolution) - 1e-9);
+  return static_cast<int>(std::min(1 + coarse + refine, 3 * max_excavation_stages));
+}
+
 /// Excavates stage by stage until the first stage that is not stable, then refines the bracket
 /// [last stable, first failed] until it is no wider than the resolution: by bisection, each
 /// trial restarting from the last stable state, or by marching (critical_depth_options::refine).
-/// A stage that removes no block is stable by construction.
-template <class SM, class Stepper>
+/// A stage that removes no block is stable by construction. `observe` (no_stage_observer's
+/// contract) sees every stage the search runs, at its end state, in the order run (a resumed
+/// search: the stages run after the checkpoint); it cannot change the search.
+template <class SM, class Stepper, class Observer = no_stage_observer>
 critical_depth_result find_critical_depth(SM& sm, Stepper& st,
-                                          const critical_depth_options& opt = {}) {
+                                          const critical_depth_options& opt = {},
+                                          Observer&& observe = Observer{}) {
   opt.validate();
   const auto t0 = std::chrono::steady_clock::now();
   const double deepest = detail::deepest_stage(sm, opt);
@@ -270,13 +314,16 @@ critical_depth_result find_critical_depth(SM& sm, Stepper& st,
   detail::require(opt.monitor < sm.model.num_blocks(), "critical_depth_options.monitor",
                   opt.monitor, "must be -1 (none) or a block index of the model");
   critical_depth_result res;
+  const auto& model = sm.model; // what the observer sees
   auto record = [&](stage_record r) {
     res.steps += r.relax.steps;
     ++res.stages;
     res.history.push_back(std::move(r));
+    detail::report_stage(observe, res.history.back(), model);
     return res.history.back().relax.verdict == verdict::stable;
   };
   auto stage = [&](double depth) {
+    detail::announce_stage(observe, depth);
     return run_stage(sm, st, depth, detail::stage_region_at(sm, opt, depth), opt.relax,
                      opt.monitor);
   };
@@ -340,6 +387,7 @@ critical_depth_result find_critical_depth(SM& sm, Stepper& st,
   if (!resumed) {
     // The unexcavated slope must stand under its own weight. For horizontal layers the whole
     // front wedge ahead of the final face starts in place: depth 0 means no layer removed yet.
+    detail::announce_stage(observe, 0.0);
     if (!record(run_stage(sm, st, 0.0, cut{-1e300, 1e300}, opt.relax, opt.monitor))) {
       res.failure = res.history.back().relax;
       const bool undecided = res.failure.verdict == verdict::undecided;
