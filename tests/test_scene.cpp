@@ -7,12 +7,15 @@
 
 #include "fdem/excavation/scene_search.hpp"
 #include "fdem/integrate/dynamic_relaxation.hpp"
+#include "fdem/io/checkpoint_file.hpp"
 #include "fdem/scene/build.hpp"
 #include "fdem/scene/presets.hpp"
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -120,6 +123,19 @@ scene base_scene() {
   return s;
 }
 
+/// A coarse slope (5 m spacing, alpha 45, theta 65, one weak set) whose whole critical-depth
+/// search (a march) runs in about a second.
+presets::dem_settings coarse_settings() {
+  presets::dem_settings d;
+  d.spacing = 5;
+  d.resolution = 2;
+  return d;
+}
+slope_scene coarse_slope() {
+  return presets::slope(slope_geometry::paper_fig2(deg(45)), 65, presets::joint(0.05, 25), 1,
+                        coarse_settings());
+}
+
 template <class F> std::string error_of(F&& f) {
   try {
     f();
@@ -187,13 +203,9 @@ TEST_CASE("Slope scenes keep their models: clipped or not, plane strain and 3D, 
 
 TEST_CASE("The preset's scene-driven critical depth is the examples' search step for step",
           "[scene][preset]") {
-  // A coarse slope (5 m spacing, alpha 45, theta 65, one weak set) so that the whole search
-  // runs in about a second; the examples' path is spelled out as slope_support.hpp has it.
-  presets::dem_settings d;
-  d.spacing = 5;
-  d.resolution = 2;
-  const auto sl =
-      presets::slope(slope_geometry::paper_fig2(deg(45)), 65, presets::joint(0.05, 25), 1, d);
+  // The examples' path spelled out as slope_support.hpp has it.
+  const auto d = coarse_settings();
+  const auto sl = coarse_slope();
   critical_depth_options o;
   o.step = d.step;
   o.resolution = d.resolution;
@@ -216,6 +228,67 @@ TEST_CASE("The preset's scene-driven critical depth is the examples' search step
   CHECK(old.found == now.found);
   CHECK(old.depth == now.depth);
   CHECK(old.failed_depth == now.failed_depth);
+}
+
+TEST_CASE("A stage observer sees every stage of a search and changes nothing",
+          "[scene][observer]") {
+  // A march search (coarse stages, then the march back and on).
+  const scene s = presets::with_settings(to_scene(coarse_slope()), coarse_settings());
+  auto plain = prepare_scene<plane_strain>(s);
+  auto st = scene_stepper(s);
+  const auto without = critical_depth(plain, st);
+
+  struct seen_stage {
+    double announced, depth;
+    long steps;
+    verdict v;
+    std::uint64_t state;
+  };
+  struct recorder {
+    std::vector<seen_stage> seen;
+    double next = NAN;
+    void stage_starts(double depth) { next = depth; }
+    void operator()(const stage_record& r, const model<plane_strain>& m) {
+      seen.push_back({next, r.depth, r.relax.steps, r.relax.verdict, io::fingerprint(m)});
+    }
+  } rec;
+  auto observed = prepare_scene<plane_strain>(s);
+  auto st2 = scene_stepper(s);
+  const auto with = critical_depth(observed, st2, rec);
+
+  // Bit for bit the same search: bracket, stages, steps, and the final state.
+  CHECK(with.found == without.found);
+  CHECK(with.depth == without.depth);
+  CHECK(with.failed_depth == without.failed_depth);
+  CHECK(with.steps == without.steps);
+  CHECK(with.stages == without.stages);
+  CHECK(io::fingerprint(observed.sm.model) == io::fingerprint(plain.sm.model));
+  // One call per stage run, in order, each told its depth before it began.
+  REQUIRE(rec.seen.size() == with.history.size());
+  bool refined = false;
+  for (std::size_t k = 0; k < rec.seen.size(); ++k) {
+    CHECK(rec.seen[k].announced == with.history[k].depth);
+    CHECK(rec.seen[k].depth == with.history[k].depth);
+    CHECK(rec.seen[k].steps == with.history[k].relax.steps);
+    CHECK(rec.seen[k].v == with.history[k].relax.verdict);
+    refined = refined || (k > 0 && with.history[k].depth < with.history[k - 1].depth);
+  }
+  CHECK(refined); // the march went back: the observer saw the refinement as well
+  // The end state after the last stable stage is the state the search ends in.
+  const auto last_stable = std::find_if(rec.seen.rbegin(), rec.seen.rend(),
+                                        [&](const seen_stage& x) { return x.depth == with.depth; });
+  REQUIRE(last_stable != rec.seen.rend());
+  CHECK(last_stable->state == io::fingerprint(observed.sm.model));
+  // The estimate of a progress line's n covers this search (it stopped at its first failure).
+  CHECK(with.stages <= critical_depth_stage_estimate(observed));
+
+  // run_stages: the same contract.
+  auto ran = prepare_scene<plane_strain>(s);
+  recorder rec2;
+  const auto history = run_stages(ran, st2, rec2, true);
+  REQUIRE(rec2.seen.size() == history.size());
+  for (std::size_t k = 0; k < history.size(); ++k)
+    CHECK(rec2.seen[k].announced == history[k].depth);
 }
 
 TEST_CASE("The general cutter fills a benched non-convex section exactly", "[scene][cut]") {
@@ -381,6 +454,60 @@ TEST_CASE("Boundary conditions by side", "[scene][bc]") {
     if (c.y() < 5) want |= dof_all;
     if (c.x() < 3 || c.x() > 6) want |= dof_ux;
     CHECK(rollers.model.fixed_dofs(b) == want);
+  }
+}
+
+TEST_CASE("A block on a dropped sliver of the bottom rests on it: lattice and general cutter alike",
+          "[scene][bc]") {
+  // A bedding plane 4 cm above the base: the 4 cm band under it is cut into pieces far below
+  // min_fraction and dropped, so no block of the bottom row touches the base. The lattice path
+  // holds those cells (their neighbour cell lies below the bottom, lattice_support); the general
+  // cutter's path holds a block sharing a face with a dropped piece that touches the bottom
+  // (dropped_support), clipped or not. Without it the whole model hangs and falls at depth 0.
+  auto box = [](int sets, bool clip) {
+    scene s;
+    s.section = rectangle(0, 0, 40, 24);
+    s.sets = {presets::joint_set_deg("bedding", 0, 90, 2.5, presets::joint(0.0, 30)),
+              presets::joint_set_deg("steep", 80, 90, 3.7, presets::joint(0.0, 30)),
+              presets::joint_set_deg("out", 60, 270, 3.1, presets::joint(0.0, 30))};
+    s.sets.resize(static_cast<std::size_t>(sets));
+    s.sets[0].offset = 0.04;
+    s.clip = clip;
+    s.boundaries.front = boundary_kind::roller;
+    return s;
+  };
+  const scene cases[] = {box(2, true), box(3, false), box(3, true)};
+  for (const auto& s : cases) {
+    const bool general = s.sets.size() == 3;
+    INFO((general ? "general cutter" : "lattice") << ", clip " << s.clip);
+    const auto gen = generate_scene_blocks<plane_strain>(s);
+    REQUIRE(gen.lattice == !general);
+    auto sm = build_scene_model<plane_strain>(s);
+    // Every block whose lowest point is the bedding plane (none reaches the base) is held.
+    int lowest = 0;
+    for (int b = 0; b < sm.model.num_blocks(); ++b) {
+      const auto bb = shape_bounds(sm.model.shape(b));
+      CHECK(bb.lo.y() > 0.03); // the band is gone
+      if (bb.lo.y() < 0.04 + 1e-6) {
+        ++lowest;
+        CHECK((sm.model.fixed_dofs(b) & dof_uz) != 0);
+      }
+    }
+    CHECK(lowest >= 10); // the bottom row: 40 m of 3-4 m blocks
+    auto p = prepare_scene<plane_strain>(s);
+    auto st = scene_stepper(s);
+    CHECK(run_stage(p.sm, st, 0.0, stage_region{}, p.relax).relax.verdict == verdict::stable);
+    if (general) { // without the rule: nothing holds the bottom row, the model falls
+      scene_model<plane_strain> loose{s,
+                                      model<plane_strain>(gen.blocks.blocks, gen.materials,
+                                                          s.unit_weight / s.gravity, corner_rule{}),
+                                      {},
+                                      false};
+      loose.model.set_gravity(Eigen::Vector3d(0, 0, -s.gravity));
+      loose.section_centroid = apply_boundaries(loose.model, s, false);
+      CHECK(run_stage(loose, st, 0.0, stage_region{}, s.solver.relax).relax.verdict ==
+            verdict::failed);
+    }
   }
 }
 
