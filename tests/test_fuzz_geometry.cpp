@@ -462,7 +462,49 @@ template <class Space> void check_lattice(const fuzz::scene& sc, tally& t) {
 
 /// The general cutter on a random general scene.
 template <class Space> void check_general(const fuzz::scene& sc, const fdem::scene& s, tally& t) {
-  const auto cut = fdem::generate_scene_blocks<Space>(s);
+  constexpr bool ps = Space::dim == 2;
+  fdem::scene_blocks<Space> cut;
+  try {
+    cut = fdem::generate_scene_blocks<Space>(s);
+  } catch (const fdem::invalid_parameter& e) {
+    // A scene that keeps no block is refused saying why (tests/test_fuzz_regressions.cpp's
+    // general-cutter fuzz defect). Unclipped: no whole cell's centroid lies in a section
+    // thinner than a cell (as the lattice fuzz above allows), which clipped does cut.
+    INFO(e.what());
+    if (!s.clip) {
+      REQUIRE(std::string(e.what()).find("scene.clip = false") != std::string::npos);
+      fdem::scene clipped = s;
+      clipped.clip = true;
+      clipped.min_fraction = 0;
+      REQUIRE_FALSE(fdem::generate_scene_blocks<Space>(clipped).blocks.blocks.empty());
+      ++t.cases;
+      ++t.empty;
+      return;
+    }
+    // A lattice scene (persistent independent sets, a convex section) whose clipped pieces are
+    // all below min_fraction of a lattice cell: every piece kept without the rule is below it.
+    REQUIRE(fdem::lattice_scene(s, ps));
+    REQUIRE(s.clip);
+    REQUIRE(std::string(e.what()).find("scene.min_fraction") != std::string::npos);
+    fdem::scene all = s;
+    all.min_fraction = 0;
+    const auto pieces = fdem::generate_scene_blocks<Space>(all);
+    double cell = 1;
+    Eigen::Matrix3d m = Eigen::Matrix3d::Identity();
+    int r = 0;
+    for (const auto& j : fdem::scene_joint_sets(s))
+      if (!ps || !fdem::detail::normal_to_x(j)) {
+        cell *= j.spacing;
+        m.row(r++) = j.normal().transpose();
+      }
+    if (ps) m.row(2) = Eigen::RowVector3d::UnitX(); // the in-plane pair's determinant
+    cell /= std::abs(m.determinant());
+    for (const auto& b : pieces.blocks.blocks)
+      REQUIRE(fdem::properties(b).measure < s.min_fraction * cell);
+    ++t.cases;
+    ++t.empty;
+    return;
+  }
   check_blocks<Space>(sc, cut.blocks, cut.materials, true, t);
 }
 
@@ -497,7 +539,8 @@ TEST_CASE("fuzz: the general cutter (1-4 sets, non-convex sections, persistence)
     else
       check_general<plane_strain>(sc, general, t);
   }
-  std::printf("fuzz (general cutter): %ld cases, %ld blocks, %ld contacts, %ld steps\n", t.cases,
-              t.blocks, t.contacts, t.steps);
+  std::printf("fuzz (general cutter): %ld cases (%ld refused: no block), %ld blocks, %ld contacts, "
+              "%ld steps\n",
+              t.cases, t.empty, t.blocks, t.contacts, t.steps);
   CHECK(t.cases > 0);
 }

@@ -1,9 +1,13 @@
 // Regression tests of the defects that fuzzing found (libFuzzer on the scene-file reader,
-// scripts/fuzz_scene.sh), one test case each, named after the defect.
+// scripts/fuzz_scene.sh; the random-scene fuzz of tests/test_fuzz_geometry.cpp), one test case
+// each, named after the defect.
 #include "fdem/io/scene_file.hpp"
+#include "fdem/scene/build.hpp"
+#include "fdem/scene/presets.hpp"
 
 #include <catch2/catch.hpp>
 
+#include <cstdlib>
 #include <string>
 
 using Catch::Matchers::Contains;
@@ -55,4 +59,87 @@ TEST_CASE("fuzz defect 2: a non-ASCII character outside strings and comments ('2
   }
   CHECK_THAT(message_of("name = \"d\xc3\xa9j\xc3\xa0 vu \xc2\xb0\" # \xc2\xb0 in a comment\n"),
              !Contains("non-ASCII"));
+}
+
+TEST_CASE(
+    "general-cutter fuzz defect (seeds 369, 426): a scene that keeps no block is refused "
+    "saying why (min_fraction of a lattice cell, or an unclipped section thinner than a cell)",
+    "[fuzz][scene]") {
+  // FDEM_FUZZ_SEED=369 of "fuzz: the general cutter*": a 0.47 m^3 prism, three persistent sets
+  // about 1.1 m apart and a convex section, so the lattice generator (not the general cutter)
+  // cuts it, and it drops clipped pieces below min_fraction (0.155) of a lattice cell: here
+  // every piece, the whole section being below that fraction of a cell. The scene was refused
+  // with "the scene produced no blocks", which named no cause and failed the fuzz.
+  fdem::scene s;
+  s.name = "fuzz 369";
+  s.section = {{0.3777169228690076, 1.2366577458615136},
+               {0.47931437191704285, 0.46905270051190745},
+               {0.9918494441586112, 0.41669982712773407},
+               {1.8708860199190622, 0.63523489703537672}};
+  s.length_x = 0.74821981970169993;
+  s.clip = true;
+  s.min_fraction = 0.15476088231886156;
+  s.dimension = fdem::dimension_choice::three_d;
+  const auto j = fdem::presets::joint(0.1);
+  s.sets = {fdem::presets::joint_set_deg("set 0", 60.723729719416838, -5.3838530576375838,
+                                         1.148281289836993, j),
+            fdem::presets::joint_set_deg("set 1", 22.274251058197201, 56.828440488518616,
+                                         1.0420682367557728, j),
+            fdem::presets::joint_set_deg("set 2", 0, 0, 1.2385647015425139, j)};
+  s.sets[0].offset = 1.1132648623389456;
+  s.sets[1].offset = 0.25638839450457479;
+  s.sets[2].offset = 0.41669982712773407; // through the section's lowest vertex
+  REQUIRE(fdem::lattice_scene(s, false));
+  std::string message;
+  try {
+    fdem::generate_scene_blocks<fdem::space_3d>(s);
+  } catch (const fdem::invalid_parameter& e) {
+    message = e.what();
+  }
+  CHECK_THAT(message, Contains("scene.min_fraction = 0.1547") &&
+                          Contains("below that fraction of a lattice cell") &&
+                          Contains("allowed: min_fraction below "));
+  // The advice holds: just below the fraction named, the largest piece is kept.
+  const auto at = message.find("allowed: min_fraction below ");
+  REQUIRE(at != std::string::npos);
+  const double largest = std::strtod(message.c_str() + at + 28, nullptr);
+  REQUIRE(largest > 0);
+  REQUIRE(largest < s.min_fraction);
+  s.min_fraction = 0.99 * largest; // the message prints 3 digits: 1 % below is safely below
+  CHECK_FALSE(fdem::generate_scene_blocks<fdem::space_3d>(s).blocks.blocks.empty());
+  s.min_fraction = 0;
+  CHECK(fdem::generate_scene_blocks<fdem::space_3d>(s).blocks.blocks.size() >= 1);
+
+  // FDEM_FUZZ_SEED=426 (found by FDEM_FUZZ_CASES=2000): unclipped, a sliver of a section (a
+  // 0.02 m^2 triangle) holds no whole cell's centroid; refused naming clip.
+  fdem::scene thin;
+  thin.name = "fuzz 426";
+  thin.section = {{0.17834982886576001, 0.91564760950952717},
+                  {0.16271857980745152, 0.90208246840539663},
+                  {1.0357425422866631, 0.00060854994870807033}};
+  thin.length_x = 0.86248654880397946;
+  thin.clip = false;
+  thin.min_fraction = 0;
+  thin.dimension = fdem::dimension_choice::three_d;
+  thin.sets = {fdem::presets::joint_set_deg("set 0", 37.447085156666041, -44.532895462561513,
+                                            1.1212809769212624, j),
+               fdem::presets::joint_set_deg("set 1", 33.183418794648517, -99.813551046893423,
+                                            1.3743136251247572, j),
+               fdem::presets::joint_set_deg("set 2", 88.046586460397975, 168.14421675193717,
+                                            0.85592354247970315, j)};
+  thin.sets[0].offset = 0.95060628586537144;
+  thin.sets[1].offset = 1.2642967360735873;
+  thin.sets[2].offset = -0.77943718632959647;
+  thin.sets[2].persistence.fraction = 0.925270;
+  thin.sets[2].persistence.trace_length = 0.3;
+  message.clear();
+  try {
+    fdem::generate_scene_blocks<fdem::space_3d>(thin);
+  } catch (const fdem::invalid_parameter& e) {
+    message = e.what();
+  }
+  CHECK_THAT(message, Contains("scene.clip = false is invalid: keeps whole cells whose centroid "
+                               "lies in the section, and no cell's does"));
+  thin.clip = true;
+  CHECK_FALSE(fdem::generate_scene_blocks<fdem::space_3d>(thin).blocks.blocks.empty());
 }

@@ -552,7 +552,10 @@ inline rock_mass<plane_strain> cut_plane_strain(const cut_sets& cs, const prism_
   std::vector<double> breaks;
   std::vector<char> open;
   for (std::size_t c = 0; c < cells.size(); ++c) {
-    if (areas[c] < keep || areas[c] <= 0) continue;
+    if (areas[c] < keep || areas[c] <= 0) {
+      if (areas[c] > 0) out.dropped.push_back({cells[c].outline, cells[c].tags});
+      continue;
+    }
     const auto& p = cells[c];
     block_shape<plane_strain> b;
     for (std::size_t e = 0; e < p.outline.size(); ++e) {
@@ -695,7 +698,10 @@ inline rock_mass<space_3d> cut_3d(const cut_sets& cs, const prism_domain& domain
   std::vector<char> open;
   std::vector<Eigen::Vector3d> lo, hi;
   for (std::size_t c = 0; c < cells.size(); ++c) {
-    if (volumes[c] < keep || volumes[c] <= 0) continue;
+    if (volumes[c] < keep || volumes[c] <= 0) {
+      if (volumes[c] > 0) out.dropped.push_back({cells[c]});
+      continue;
+    }
     block_shape<space_3d> b;
     for (auto& f : cells[c].faces) {
       if (f.tag == cs.intact_tag) {

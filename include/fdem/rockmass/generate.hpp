@@ -43,6 +43,9 @@ template <class Space> struct rock_mass {
   std::vector<block_shape<Space>> blocks;
   std::vector<std::array<long, 3>> cells;
   std::vector<joint_set> sets;
+  /// The general cutter's pieces dropped below min_fraction (not blocks; what a block resting
+  /// on one rests on: build.hpp's boundary rule). The lattice generators leave it empty.
+  std::vector<block_shape<Space>> dropped;
 };
 
 namespace detail {

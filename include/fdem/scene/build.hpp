@@ -13,7 +13,9 @@
 #include "fdem/scene/resolve.hpp"
 #include "fdem/scene/scene.hpp"
 
+#include <algorithm>
 #include <map>
+#include <sstream>
 #include <vector>
 
 namespace fdem {
@@ -37,8 +39,78 @@ template <class Space> struct scene_blocks {
   bool lattice = false;
 };
 
+namespace detail {
+
+/// The blocks of the scene's cutter in `Space` (the lattice generators or the general cutter).
+template <class Space>
+rock_mass<Space> cut_scene(const scene& s, const std::vector<joint_set>& sets, bool lattice,
+                           double min_fraction) {
+  const prism_domain domain{s.section, s.length_x};
+  if (lattice) {
+    generation_options opt;
+    opt.clip = s.clip;
+    opt.min_fraction = min_fraction;
+    if constexpr (Space::dim == 2)
+      return generate_plane_strain(sets, domain, opt);
+    else
+      return generate_3d(sets, domain, opt);
+  }
+  cut_sets cs;
+  cs.sets = sets;
+  for (const auto& j : s.sets)
+    cs.persistence.push_back(j.persistence);
+  cs.intact_tag = static_cast<int>(sets.size());
+  cut_options opt;
+  opt.clip = s.clip;
+  opt.min_fraction = min_fraction;
+  opt.anchor = scene_reference(s);
+  if constexpr (Space::dim == 2)
+    return cut_plane_strain(cs, domain, opt);
+  else
+    return cut_3d(cs, domain, opt);
+}
+
+/// Refuses a scene whose cutter kept no block, saying why. The lattice generators drop a clipped
+/// piece below min_fraction of a lattice cell, so a section smaller than that fraction of a cell
+/// keeps nothing; unclipped, a cell is kept when its centroid lies in the section, and a section
+/// thinner than a cell may hold none.
+template <class Space>
+[[noreturn]] void refuse_empty_scene(const scene& s, const std::vector<joint_set>& sets,
+                                     bool lattice) {
+  if (!s.clip)
+    require_field(false, "scene.clip", "false",
+                  "keeps whole cells whose centroid lies in the section, and no cell's does (the "
+                  "section is thinner than a cell): use clip = true or smaller spacings");
+  double largest = 0;
+  for (const auto& b : cut_scene<Space>(s, sets, lattice, 0.0).blocks)
+    largest = std::max(largest, properties(b).measure);
+  if (lattice && s.min_fraction > 0 && largest > 0) {
+    double cell = 1; // the cell of the sets that cut the section: spacings / |det(normals)|
+    Eigen::Matrix3d m = Eigen::Matrix3d::Identity();
+    int r = 0;
+    for (const auto& j : sets)
+      if (Space::dim == 3 || !normal_to_x(j)) {
+        cell *= j.spacing;
+        m.row(r++) = j.normal().transpose();
+      }
+    if (Space::dim == 2) m.row(2) = Eigen::RowVector3d::UnitX(); // the in-plane pair's det
+    cell /= std::abs(m.determinant());
+    std::ostringstream why;
+    why.precision(3);
+    why << "drops every block: each clipped piece is below that fraction of a lattice cell ("
+        << cell << (Space::dim == 3 ? " m^3" : " m^2") << "), the largest being " << largest / cell
+        << " of it (the section is small against the joint spacings); "
+        << "allowed: min_fraction below " << largest / cell << ", or smaller spacings";
+    require_field(false, "scene.min_fraction", s.min_fraction, why.str().c_str());
+  }
+  throw invalid_parameter(describe("scene block count", 0, "the scene produced no blocks"));
+}
+
+} // namespace detail
+
 /// Cuts the scene into blocks in `Space`. A plane-strain cut of a scene that is not uniform
-/// along x is refused. A block count over the memory budget is refused before allocating.
+/// along x is refused. A block count over the memory budget is refused before allocating. A
+/// scene that keeps no block is refused, naming why (detail::refuse_empty_scene).
 template <class Space> scene_blocks<Space> generate_scene_blocks(const scene& s) {
   validate(s);
   constexpr bool ps = Space::dim == 2;
@@ -51,36 +123,12 @@ template <class Space> scene_blocks<Space> generate_scene_blocks(const scene& s)
   }
   scene_blocks<Space> out;
   const auto sets = scene_joint_sets(s);
-  const prism_domain domain{s.section, s.length_x};
   for (const auto& j : sets)
     out.materials.push_back(j.material);
   out.lattice = lattice_scene(s, ps);
-  if (out.lattice) {
-    generation_options opt;
-    opt.clip = s.clip;
-    opt.min_fraction = s.min_fraction;
-    if constexpr (ps)
-      out.blocks = generate_plane_strain(sets, domain, opt);
-    else
-      out.blocks = generate_3d(sets, domain, opt);
-  } else {
-    out.materials.push_back(s.intact_rock);
-    cut_sets cs;
-    cs.sets = sets;
-    for (const auto& j : s.sets)
-      cs.persistence.push_back(j.persistence);
-    cs.intact_tag = static_cast<int>(sets.size());
-    cut_options opt;
-    opt.clip = s.clip;
-    opt.min_fraction = s.min_fraction;
-    opt.anchor = scene_reference(s);
-    if constexpr (ps)
-      out.blocks = cut_plane_strain(cs, domain, opt);
-    else
-      out.blocks = cut_3d(cs, domain, opt);
-  }
-  detail::require(!out.blocks.blocks.empty(), "scene block count", 0,
-                  "the scene produced no blocks");
+  if (!out.lattice) out.materials.push_back(s.intact_rock);
+  out.blocks = detail::cut_scene<Space>(s, sets, out.lattice, s.min_fraction);
+  if (out.blocks.blocks.empty()) detail::refuse_empty_scene<Space>(s, sets, out.lattice);
   return out;
 }
 
@@ -161,6 +209,67 @@ inline unsigned lattice_support(const block_shape<space_3d>& s, const Eigen::Vec
   return sides;
 }
 
+/// Points inside each face of a convex shape (the mean of its vertices).
+inline std::vector<Eigen::Vector2d> face_points(const block_shape<plane_strain>& s) {
+  std::vector<Eigen::Vector2d> out;
+  for (std::size_t i = 0, n = s.outline.size(); i < n; ++i)
+    out.push_back(0.5 * (s.outline[i] + s.outline[(i + 1) % n]));
+  return out;
+}
+inline std::vector<Eigen::Vector3d> face_points(const block_shape<space_3d>& s) {
+  std::vector<Eigen::Vector3d> out;
+  for (const auto& f : s.body.faces) {
+    Eigen::Vector3d c = Eigen::Vector3d::Zero();
+    for (const auto& v : f.loop)
+      c += v;
+    out.push_back(c / static_cast<double>(f.loop.size()));
+  }
+  return out;
+}
+/// The largest signed distance of `p` beyond a face plane of a convex shape (0: on its surface).
+inline double beyond(const block_shape<plane_strain>& s, const Eigen::Vector2d& p) {
+  double worst = -1e300;
+  for (std::size_t i = 0, n = s.outline.size(); i < n; ++i) {
+    const Eigen::Vector2d e = s.outline[(i + 1) % n] - s.outline[i];
+    worst = std::max(worst, Eigen::Vector2d(e.y(), -e.x()).normalized().dot(p - s.outline[i]));
+  }
+  return worst;
+}
+inline double beyond(const block_shape<space_3d>& s, const Eigen::Vector3d& p) {
+  double worst = -1e300;
+  for (const auto& f : s.body.faces)
+    worst = std::max(worst, f.normal.dot(p) - f.offset);
+  return worst;
+}
+
+/// Sides each block of the general cutter rests on through a piece the cutter dropped (below
+/// min_fraction): a block sharing a face with a dropped piece that touches the bottom (bit 1)
+/// or the back (bit 2) rests on that side, as it would on the piece had it been kept and held.
+/// Without it, a block above a dropped sliver of the bottom row hangs with nothing under it
+/// (the general cutter's case of the lattice's jagged bottom row, lattice_support).
+template <class Space>
+std::vector<unsigned> dropped_support(const rock_mass<Space>& rm, double z_min, double y_max,
+                                      double tol) {
+  constexpr int iy = Space::dim == 2 ? 0 : 1, iz = Space::dim == 2 ? 1 : 2;
+  std::vector<unsigned> rests(rm.blocks.size(), 0u);
+  if (rm.dropped.empty()) return rests;
+  std::vector<bounds<Space>> box;
+  for (const auto& b : rm.blocks)
+    box.push_back(shape_bounds(b));
+  for (const auto& piece : rm.dropped) {
+    const auto pb = shape_bounds(piece);
+    const unsigned sides =
+        (pb.lo(iz) <= z_min + tol ? 1u : 0u) | (pb.hi(iy) >= y_max - tol ? 2u : 0u);
+    if (!sides) continue;
+    for (const auto& p : face_points(piece))
+      for (std::size_t b = 0; b < rm.blocks.size(); ++b)
+        if (((p - box[b].lo).array() >= -tol).all() && ((box[b].hi - p).array() >= -tol).all() &&
+            std::abs(beyond(rm.blocks[b], p)) <= tol)
+          rests[b] |= sides;
+  }
+  return rests;
+}
+
 /// The DOFs a side of `kind` holds: all (fixed), the one normal to it (roller) or none.
 inline unsigned side_dofs(boundary_kind kind, unsigned normal) {
   return kind == boundary_kind::fixed ? dof_all : kind == boundary_kind::roller ? normal : 0u;
@@ -170,10 +279,13 @@ inline unsigned side_dofs(boundary_kind kind, unsigned normal) {
 
 /// Applies the scene's boundary conditions by side of the section's bounding box: a block
 /// touching a side (its bounds within 1e-6 of the smallest spacing of it) gets that side's DOFs
-/// (boundary_spec), and on the lattice path a whole cell resting on the bottom or the back
-/// (lattice_support) is held as if it touched. Returns the section centroids (y, z).
+/// (boundary_spec), and a block resting on the bottom or the back without touching it is held
+/// as if it touched: on the lattice path a whole cell whose neighbour cell lies beyond that
+/// side (lattice_support), on the general cutter's a block on a dropped piece touching that side
+/// (`rests`, from dropped_support: bit 1 bottom, bit 2 back). Returns the section centroids.
 template <class Space, class T>
-std::vector<Eigen::Vector2d> apply_boundaries(model<Space, T>& m, const scene& s, bool lattice) {
+std::vector<Eigen::Vector2d> apply_boundaries(model<Space, T>& m, const scene& s, bool lattice,
+                                              const std::vector<unsigned>& rests_on = {}) {
   const double tol = 1e-6 * min_spacing(s);
   double y_min = 1e300, y_max = -1e300, z_min = 1e300;
   for (const auto& v : s.section) {
@@ -189,7 +301,10 @@ std::vector<Eigen::Vector2d> apply_boundaries(model<Space, T>& m, const scene& s
     const auto c = m.centroid(b);
     constexpr int iy = Space::dim == 2 ? 0 : 1, iz = Space::dim == 2 ? 1 : 2;
     centroids.emplace_back(c(iy), c(iz));
-    const unsigned rests = lattice ? detail::lattice_support(m.shape(b), c, z_min, y_max, tol) : 0;
+    const unsigned rests = lattice ? detail::lattice_support(m.shape(b), c, z_min, y_max, tol)
+                           : static_cast<std::size_t>(b) < rests_on.size()
+                               ? rests_on[static_cast<std::size_t>(b)]
+                               : 0u;
     unsigned mask = 0;
     if (bb.lo(iz) <= z_min + tol || (rests & 1u)) mask |= detail::side_dofs(bc.bottom, dof_uz);
     if (bb.hi(iy) >= y_max - tol || (rests & 2u)) mask |= detail::side_dofs(bc.back, dof_uy);
@@ -216,7 +331,16 @@ scene_model<Space, T> build_scene_model(const scene& s, const Rule& rule = Rule{
       {},
       gen.lattice};
   sm.model.set_gravity(Eigen::Vector3d(0, 0, -s.gravity));
-  sm.section_centroid = apply_boundaries(sm.model, s, gen.lattice);
+  std::vector<unsigned> rests;
+  if (!gen.lattice) {
+    double y_max = -1e300, z_min = 1e300;
+    for (const auto& v : s.section) {
+      y_max = std::max(y_max, v.x());
+      z_min = std::min(z_min, v.y());
+    }
+    rests = detail::dropped_support(gen.blocks, z_min, y_max, 1e-6 * min_spacing(s));
+  }
+  sm.section_centroid = apply_boundaries(sm.model, s, gen.lattice, rests);
   return sm;
 }
 
