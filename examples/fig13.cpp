@@ -9,20 +9,6 @@
 
 using namespace fdem;
 
-namespace {
-
-/// "83, 56 / 12, 0.98": the moved mass's blocks, boundary on set 1 and on the intact sets, F.
-std::string moved_text(const example::moving_mass& m) {
-  if (m.blocks == 0) return "-";
-  double intact = 0;
-  for (std::size_t k = 1; k < m.boundary.size(); ++k)
-    intact += m.boundary[k];
-  return std::to_string(m.blocks) + ", " + example::fixed(m.boundary[0], 0) + " / " +
-         example::fixed(intact, 0) + ", " + example::fixed(m.fos_sliding_on_set1, 2);
-}
-
-} // namespace
-
 int main(int argc, char** argv) try {
   const example::stopwatch clock;
   std::string cohesion = "0.13", resolution, step, thetas_text, spacing, shift, intact_tensile,
@@ -127,7 +113,8 @@ int main(int argc, char** argv) try {
          std::to_string(r.blocks), example::fixed(r.ds()),
          "[" + example::fixed(r.result.depth) + ", " + example::fixed(r.result.failed_depth) + "]",
          example::fixed(p.eq9.depth), example::fixed(p.geo_depth),
-         example::percent(r.ds(), p.eq9.depth), moved_text(r.moved), example::fixed(p.wall, 1)});
+         example::percent(r.ds(), p.eq9.depth), example::moved_text(r.moved),
+         example::fixed(p.wall, 1)});
   }
   const std::string dir = opt.out;
   out.write(dir + "/fig13.csv");
@@ -161,8 +148,8 @@ int main(int argc, char** argv) try {
                                                     : "every thread inside each depth")
       << ")\n"
       << "paper: DEM and Eq. 9 'almost identical'. 'moved mass F' = rigid-block LEM of the "
-         "blocks the first failed stage moved, sliding on set 1 with no strength on its intact "
-         "boundary.\n";
+         "blocks the stage closing the bracket moved (each displaced over a tenth of that stage's "
+         "largest displacement), sliding on set 1 with no strength on its intact boundary.\n";
   t.print();
   std::cout << "CSV " << dir << "/fig13.csv, plot " << dir << "/fig13.png\n"
             << "wall time: " << clock.seconds() << " s\n";

@@ -51,7 +51,7 @@ int main(int argc, char** argv) try {
   example::text_table t{{"theta [deg]", "paper DEM [m]", "fdem DEM [m]", "bracket [m]",
                          "paper LEM [m]", "fdem LEM Eq. 9 [m]", "fdem DEM vs LEM",
                          "paper F at DEM depth", "fdem F at DEM depth", "slope H x Y_L [m]",
-                         "blocks", "wall [s]"},
+                         "blocks", "moved: blocks, set 1 / other sets [m], F", "wall [s]"},
                         {}};
   // Each theta's slope and LEM first (cheap, serial), then the critical depths, in parallel
   // across thetas or one after the other (--parallel, example::run_jobs).
@@ -107,7 +107,7 @@ int main(int argc, char** argv) try {
          paper ? example::fixed(paper_lem[k]) : "-", example::fixed(eq9.depth),
          example::percent(ds, eq9.depth), paper ? example::fixed(paper_fos[k], 2) : "-",
          example::fixed(fos, 2), example::fixed(g.height(), 0) + " x " + example::fixed(g.width, 0),
-         std::to_string(r.blocks), example::fixed(wall, 1)});
+         std::to_string(r.blocks), example::moved_text(r.moved), example::fixed(wall, 1)});
   }
   const std::string dir = opt.out;
   out.write(dir + "/table1.csv");
@@ -129,16 +129,18 @@ int main(int argc, char** argv) try {
      << "60,31\n65,32\n70,36.5\n75,44\ne\n60,52.4\n65,54\n70,59\n75,71.5\ne\n";
   example::gnuplot(dir + "/table1.gp", gp.str());
 
-  std::cout << "\nTable 1 (three sets of joints: c 0.2 MPa, phi 30 deg, sigma_t "
-            << j.tensile_strength / 1e6
-            << " MPa; alpha 45 deg; plane strain, 2 m blocks clipped to the section, vertical "
-               "columns, step "
-            << d.step << " m, resolution " << d.resolution << " m; "
-            << (mode == sweep::parallelism::across_points
-                    ? "thetas in parallel on " + std::to_string(parallel::max_threads()) +
-                          " threads"
-                    : "every thread inside each depth")
-            << "). F = Eq. 8 at the DEM depth (the paper's LEM factor of safety row).\n";
+  std::cout
+      << "\nTable 1 (three sets of joints: c 0.2 MPa, phi 30 deg, sigma_t "
+      << j.tensile_strength / 1e6
+      << " MPa; alpha 45 deg; plane strain, 2 m blocks clipped to the section, vertical "
+         "columns, step "
+      << d.step << " m, resolution " << d.resolution << " m; "
+      << (mode == sweep::parallelism::across_points
+              ? "thetas in parallel on " + std::to_string(parallel::max_threads()) + " threads"
+              : "every thread inside each depth")
+      << "). F = Eq. 8 at the DEM depth (the paper's LEM factor of safety row). 'moved' = "
+         "the blocks the stage closing the bracket moved, their boundary on set 1 and on "
+         "sets 2-3, and the rigid-block F of sliding on set 1 with no strength on sets 2-3.\n";
   t.print();
   std::cout << "CSV " << dir << "/table1.csv, plot " << dir << "/table1.png\n"
             << "wall time: " << clock.seconds() << " s\n";

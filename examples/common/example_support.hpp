@@ -27,6 +27,18 @@ struct options {
   int threads = 0; ///< 0 = auto (OpenMP's default: every core)
 };
 
+/// The text as a number if all of it is one and it is finite, else NaN.
+inline double whole_number(const std::string& text) {
+  std::size_t used = 0;
+  double v = NAN;
+  try {
+    v = std::stod(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  return !text.empty() && used == text.size() && std::isfinite(v) ? v : NAN;
+}
+
 /// A number option's allowed values, as CLI11 validators: the text must be a whole finite
 /// number inside the interval, else the message names the value and the interval.
 inline CLI::Validator number_in(double lo, double hi, bool lo_open = false, bool hi_open = false,
@@ -45,15 +57,8 @@ inline CLI::Validator number_in(double lo, double hi, bool lo_open = false, bool
   const std::string allowed = range.str();
   return CLI::Validator(
       [=](std::string& text) -> std::string {
-        std::size_t used = 0;
-        double v = NAN;
-        try {
-          v = std::stod(text, &used);
-        } catch (const std::exception&) {
-          used = 0;
-        }
-        if (text.empty() || used != text.size() || !std::isfinite(v))
-          return "'" + text + "' is not a number (must be " + allowed + ")";
+        const double v = whole_number(text);
+        if (std::isnan(v)) return "'" + text + "' is not a number (must be " + allowed + ")";
         if ((lo_open ? !(v > lo) : !(v >= lo)) || (hi_open ? !(v < hi) : !(v <= hi)))
           return text + " is out of range: must be " + allowed;
         return {};

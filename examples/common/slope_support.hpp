@@ -53,15 +53,8 @@ inline options parse_with(int argc, char** argv, const std::string& name,
 
 /// A number option's value (its text), naming the option when it is not a number.
 inline double number(const std::string& option, const std::string& text) {
-  std::size_t used = 0;
-  double v = NAN;
-  try {
-    v = std::stod(text, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used != text.size() || !std::isfinite(v))
-    throw std::invalid_argument(option + " = '" + text + "' is not a number");
+  const double v = whole_number(text);
+  if (std::isnan(v)) throw std::invalid_argument(option + " = '" + text + "' is not a number");
   return v;
 }
 
@@ -140,19 +133,36 @@ struct moving_mass {
   double fos_sliding_on_set1 = NAN;
 };
 
+/// The blocks the last stage that was not stable moved (a stage observer of the search,
+/// fdem::no_stage_observer's contract): those displaced in the stage by more than a tenth of its
+/// largest displacement. relax()'s own moving_blocks count a tenth of the failure distance, which
+/// a stage failed early by the energy criterion (5000 steps with 1000-step windows) has not
+/// reached: a Fig. 13 wedge is called failed after 1-2 cm of its 20 cm.
+struct failure_motion {
+  std::vector<int> blocks;
+  template <class Model> void operator()(const fdem::stage_record& r, const Model& m) {
+    if (r.relax.verdict == fdem::verdict::stable) return;
+    blocks.clear();
+    for (int b : m.free_blocks())
+      if (m.stage_displacement(b).norm() > 0.1 * r.relax.max_displacement) blocks.push_back(b);
+  }
+};
+
+/// The mass of `moving` blocks (the failed stage's, failure_motion) on the model at the last
+/// stable state, the failed stage's region removed.
 template <class Space, class T>
 moving_mass moving_mass_of(const fdem::slope_model<Space, T>& sm,
-                           const fdem::critical_depth_result& r, const fdem::cut& failed_region) {
+                           const std::vector<int>& moving_blocks, const fdem::cut& failed_region) {
   moving_mass mm;
   const auto& m = sm.model;
   mm.boundary.assign(m.materials().size(), 0.0);
-  if (r.failure.moving_blocks.empty()) return mm;
+  if (moving_blocks.empty()) return mm;
   // The model holds the last stable state: the failed stage also removed failed_region's blocks.
   std::vector<char> active(static_cast<std::size_t>(m.num_blocks())), moving(active.size());
   for (int b = 0; b < m.num_blocks(); ++b)
     active[static_cast<std::size_t>(b)] =
         m.is_active(b) && !failed_region.contains(sm.section_centroid[static_cast<std::size_t>(b)]);
-  for (int b : r.failure.moving_blocks) {
+  for (int b : moving_blocks) {
     moving[static_cast<std::size_t>(b)] = 1;
     ++mm.blocks;
     mm.weight += m.real_mass(b) * sm.scene.gravity;
@@ -207,9 +217,11 @@ critical_depth(const fdem::slope_scene& s, const dem_settings& d,
   out.blocks = sm.model.num_blocks();
   out.build_seconds = clock.seconds();
   stepper st;
-  out.result = fdem::find_critical_depth(sm, st, o);
+  failure_motion motion;
+  out.result = fdem::find_critical_depth(sm, st, o, motion);
   if (out.result.found && out.result.failed_depth > 0)
-    out.moved = moving_mass_of(sm, out.result, procedure.at(s.geometry, out.result.failed_depth));
+    out.moved =
+        moving_mass_of(sm, motion.blocks, procedure.at(s.geometry, out.result.failed_depth));
   return out;
 }
 
@@ -397,6 +409,17 @@ inline std::string fixed(double v, int decimals = 1) {
   os.precision(decimals);
   os << v;
   return os.str();
+}
+
+/// "83, 56 / 12, 0.98": the moved mass's blocks, its boundary on set 1 and on the other sets [m],
+/// and its F; "-" when no stage failed.
+inline std::string moved_text(const moving_mass& m) {
+  if (m.blocks == 0) return "-";
+  double others = 0;
+  for (std::size_t k = 1; k < m.boundary.size(); ++k)
+    others += m.boundary[k];
+  return std::to_string(m.blocks) + ", " + fixed(m.boundary[0], 0) + " / " + fixed(others, 0) +
+         ", " + fixed(m.fos_sliding_on_set1, 2);
 }
 
 /// "+1.2 %" of a value against a reference; "-" when either is missing.
