@@ -95,8 +95,13 @@ template <class Space, class T> std::int32_t block_state(const model<Space, T>& 
   return m.fixed_dofs(b) ? block_constrained : block_free;
 }
 
+/// A file's head: the document (binary above opt's block count), its root element `kind`, the
+/// stage's FieldData and the open Piece with `piece` attributes.
 template <class Space, class T>
-void field_data(vtk_document& doc, const model<Space, T>& m, const vtk_stage_info& stage) {
+vtk_document begin_piece(const char* kind, const model<Space, T>& m, const vtk_options& opt,
+                         const vtk_stage_info& stage, const std::string& piece) {
+  vtk_document doc(kind, opt.binary_for(m.num_blocks()));
+  doc.open(kind);
   doc.open("FieldData");
   if (std::isfinite(stage.depth)) doc.field_value("TimeValue", stage.depth);
   if (std::isfinite(stage.depth)) doc.field_value("excavation_depth_m", stage.depth);
@@ -106,6 +111,21 @@ void field_data(vtk_document& doc, const model<Space, T>& m, const vtk_stage_inf
   doc.field_value("model_time_s", m.time());
   doc.field_value("model_steps", static_cast<std::int64_t>(m.steps()));
   doc.close();
+  doc.open("Piece", piece);
+  return doc;
+}
+
+/// A file's geometry: the Points, then the `cells` element with its connectivity and offsets,
+/// left open for more arrays (finish() closes it).
+inline void points_and_cells(vtk_document& doc, const std::vector<double>& xyz, const char* cells,
+                             const std::vector<std::int64_t>& conn,
+                             const std::vector<std::int64_t>& offsets) {
+  doc.open("Points");
+  doc.array("Points", 3, xyz);
+  doc.close();
+  doc.open(cells);
+  doc.array("connectivity", 1, conn);
+  doc.array("offsets", 1, offsets);
 }
 
 /// The distinct vertices of a 3D block (faces share corners; merged within 1e-9 of its size) and
@@ -230,11 +250,9 @@ std::string blocks_vtu(const model<Space, T>& m, const vtk_options& opt = {},
     sets.push_back(mask);
   }
 
-  detail::vtk_document doc("UnstructuredGrid", opt.binary_for(m.num_blocks()));
-  doc.open("UnstructuredGrid");
-  detail::field_data(doc, m, stage);
-  doc.open("Piece", " NumberOfPoints=\"" + std::to_string(xyz.size() / 3) + "\" NumberOfCells=\"" +
-                        std::to_string(blocks.size()) + "\"");
+  auto doc = detail::begin_piece("UnstructuredGrid", m, opt, stage,
+                                 " NumberOfPoints=\"" + std::to_string(xyz.size() / 3) +
+                                     "\" NumberOfCells=\"" + std::to_string(blocks.size()) + "\"");
   doc.open("PointData", " Vectors=\"displacement_m\"");
   doc.array("displacement_m", 3, vertex_u);
   doc.close();
@@ -250,12 +268,7 @@ std::string blocks_vtu(const model<Space, T>& m, const vtk_options& opt = {},
   doc.array(is3d ? "volume_m3" : "area_m2", 1, measure);
   doc.array("joint_sets", 1, sets);
   doc.close();
-  doc.open("Points");
-  doc.array("Points", 3, xyz);
-  doc.close();
-  doc.open("Cells");
-  doc.array("connectivity", 1, conn);
-  doc.array("offsets", 1, offsets);
+  detail::points_and_cells(doc, xyz, "Cells", conn, offsets);
   doc.array("types", 1, types);
   if constexpr (is3d) {
     doc.array("faces", 1, faces);
@@ -309,12 +322,11 @@ std::string points_vtp(const model<Space, T>& m, const vtk_options& opt = {},
       broken.push_back((flags & point_broken) ? 1 : 0);
     }
   }
-  detail::vtk_document doc("PolyData", opt.binary_for(m.num_blocks()));
-  doc.open("PolyData");
-  detail::field_data(doc, m, stage);
-  doc.open("Piece", " NumberOfPoints=\"" + std::to_string(conn.size()) + "\" NumberOfVerts=\"" +
-                        std::to_string(conn.size()) +
-                        "\" NumberOfLines=\"0\" NumberOfStrips=\"0\" NumberOfPolys=\"0\"");
+  auto doc = detail::begin_piece("PolyData", m, opt, stage,
+                                 " NumberOfPoints=\"" + std::to_string(conn.size()) +
+                                     "\" NumberOfVerts=\"" + std::to_string(conn.size()) +
+                                     "\" NumberOfLines=\"0\" NumberOfStrips=\"0\" "
+                                     "NumberOfPolys=\"0\"");
   doc.open("PointData", " Scalars=\"normal_stress_Pa\" Vectors=\"shear_force_N\"");
   doc.array("contact_id", 1, contact);
   doc.array("point_index", 1, index);
@@ -332,12 +344,7 @@ std::string points_vtp(const model<Space, T>& m, const vtk_options& opt = {},
   doc.array("broken", 1, broken);
   doc.array("displacement_m", 3, disp);
   doc.close();
-  doc.open("Points");
-  doc.array("Points", 3, xyz);
-  doc.close();
-  doc.open("Verts");
-  doc.array("connectivity", 1, conn);
-  doc.array("offsets", 1, offsets);
+  detail::points_and_cells(doc, xyz, "Verts", conn, offsets);
   return doc.finish();
 }
 
@@ -380,12 +387,11 @@ std::string faces_vtp(const model<Space, T>& m, const vtk_options& opt = {},
     }
   }
   const std::string cells = std::to_string(id.size());
-  detail::vtk_document doc("PolyData", opt.binary_for(m.num_blocks()));
-  doc.open("PolyData");
-  detail::field_data(doc, m, stage);
-  doc.open("Piece", " NumberOfPoints=\"" + std::to_string(xyz.size() / 3) +
-                        "\" NumberOfVerts=\"0\" NumberOfLines=\"" + (is3d ? "0" : cells) +
-                        "\" NumberOfStrips=\"0\" NumberOfPolys=\"" + (is3d ? cells : "0") + "\"");
+  auto doc = detail::begin_piece(
+      "PolyData", m, opt, stage,
+      " NumberOfPoints=\"" + std::to_string(xyz.size() / 3) +
+          "\" NumberOfVerts=\"0\" NumberOfLines=\"" + (is3d ? "0" : cells) +
+          "\" NumberOfStrips=\"0\" NumberOfPolys=\"" + (is3d ? cells : "0") + "\"");
   doc.open("PointData", " Vectors=\"displacement_m\"");
   doc.array("displacement_m", 3, disp);
   doc.close();
@@ -393,12 +399,7 @@ std::string faces_vtp(const model<Space, T>& m, const vtk_options& opt = {},
   doc.array("block_id", 1, id);
   doc.array("joint_set", 1, set);
   doc.close();
-  doc.open("Points");
-  doc.array("Points", 3, xyz);
-  doc.close();
-  doc.open(is3d ? "Polys" : "Lines");
-  doc.array("connectivity", 1, conn);
-  doc.array("offsets", 1, offsets);
+  detail::points_and_cells(doc, xyz, is3d ? "Polys" : "Lines", conn, offsets);
   return doc.finish();
 }
 
