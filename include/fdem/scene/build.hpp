@@ -244,28 +244,48 @@ inline double beyond(const block_shape<space_3d>& s, const Eigen::Vector3d& p) {
 
 /// Sides each block of the general cutter rests on through a piece the cutter dropped (below
 /// min_fraction): a block sharing a face with a dropped piece that touches the bottom (bit 1)
-/// or the back (bit 2) rests on that side, as it would on the piece had it been kept and held.
-/// Without it, a block above a dropped sliver of the bottom row hangs with nothing under it
-/// (the general cutter's case of the lattice's jagged bottom row, lattice_support).
+/// or the back (bit 2), itself or through other dropped pieces, rests on that side, as it would on
+/// the piece had it been kept and held. Without it, a block above a dropped sliver of the bottom
+/// row hangs with nothing under it (the general cutter's case of the lattice's jagged bottom row,
+/// lattice_support).
 template <class Space>
 std::vector<unsigned> dropped_support(const rock_mass<Space>& rm, double z_min, double y_max,
                                       double tol) {
   constexpr int iy = Space::dim == 2 ? 0 : 1, iz = Space::dim == 2 ? 1 : 2;
   std::vector<unsigned> rests(rm.blocks.size(), 0u);
   if (rm.dropped.empty()) return rests;
+  auto touches = [tol](const auto& shape, const auto& box, const auto& p) {
+    return ((p - box.lo).array() >= -tol).all() && ((box.hi - p).array() >= -tol).all() &&
+           std::abs(beyond(shape, p)) <= tol;
+  };
+  // Sides each dropped piece leans on: touching them, or through dropped pieces that do (two
+  // joints crossing inside a dropped band leave a piece above the band's bottom).
+  const std::size_t nd = rm.dropped.size();
+  std::vector<bounds<Space>> dbox;
+  std::vector<unsigned> sides(nd, 0u);
+  for (std::size_t d = 0; d < nd; ++d) {
+    dbox.push_back(shape_bounds(rm.dropped[d]));
+    sides[d] =
+        (dbox[d].lo(iz) <= z_min + tol ? 1u : 0u) | (dbox[d].hi(iy) >= y_max - tol ? 2u : 0u);
+  }
+  for (bool grew = true; grew;) {
+    grew = false;
+    for (std::size_t d = 0; d < nd; ++d)
+      for (const auto& p : face_points(rm.dropped[d]))
+        for (std::size_t e = 0; e < nd; ++e)
+          if ((sides[e] & ~sides[d]) && touches(rm.dropped[e], dbox[e], p)) {
+            sides[d] |= sides[e];
+            grew = true;
+          }
+  }
   std::vector<bounds<Space>> box;
   for (const auto& b : rm.blocks)
     box.push_back(shape_bounds(b));
-  for (const auto& piece : rm.dropped) {
-    const auto pb = shape_bounds(piece);
-    const unsigned sides =
-        (pb.lo(iz) <= z_min + tol ? 1u : 0u) | (pb.hi(iy) >= y_max - tol ? 2u : 0u);
-    if (!sides) continue;
-    for (const auto& p : face_points(piece))
+  for (std::size_t d = 0; d < nd; ++d) {
+    if (!sides[d]) continue;
+    for (const auto& p : face_points(rm.dropped[d]))
       for (std::size_t b = 0; b < rm.blocks.size(); ++b)
-        if (((p - box[b].lo).array() >= -tol).all() && ((box[b].hi - p).array() >= -tol).all() &&
-            std::abs(beyond(rm.blocks[b], p)) <= tol)
-          rests[b] |= sides;
+        if (touches(rm.blocks[b], box[b], p)) rests[b] |= sides[d];
   }
   return rests;
 }
