@@ -201,5 +201,17 @@ if(FDEM_BUILD_TESTS)
       probability ${test_scenes}/bad_uncertainty_spread.toml)
     fdem_runner_test(probability.bad_shard 2 "--shard = 3/2 is invalid"
       probability ${test_scenes}/small_slope_probability.toml --shard 3/2)
+    # Per-stage output as a user sees it: a progress line per stage (stderr not a terminal),
+    # --quiet silent, a ParaView step per stage a search visits (tests/cli/check_runner_stages.py).
+    find_package(Python3 COMPONENTS Interpreter REQUIRED)
+    add_test(NAME runner.stages_progress_vtk
+      COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/cli/check_runner_stages.py
+              $<TARGET_FILE:fdem_runner> ${test_scenes}/small_slope.toml
+              ${CMAKE_CURRENT_BINARY_DIR}/runner_tests/stages_progress_vtk)
+    set_tests_properties(runner.stages_progress_vtk PROPERTIES TIMEOUT 600)
+    fdem_runner_test(run.bad_progress_env 2 "FDEM_PROGRESS_AFTER_S = 'soon' is invalid"
+      run ${test_scenes}/small_slope.toml)
+    set_tests_properties(runner.run.bad_progress_env PROPERTIES
+      ENVIRONMENT FDEM_PROGRESS_AFTER_S=soon)
   endif()
 endif()
