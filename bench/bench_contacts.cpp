@@ -10,13 +10,15 @@ namespace {
 
 using namespace fdem_bench;
 
-/// The kernel's instruction set: FDEM_BENCH_SIMD=scalar|avx2|avx512 (default: the widest).
+/// The kernel's instruction set: FDEM_BENCH_SIMD=scalar|avx2|avx512|best (default: the
+/// stepper's own choice, `automatic`, which FDEM_SIMD overrides as in any fdem program).
 fdem::simd_isa simd_choice() {
   const char* e = std::getenv("FDEM_BENCH_SIMD");
-  const std::string v = e ? e : "best";
-  for (auto isa : {fdem::simd_isa::scalar, fdem::simd_isa::avx2, fdem::simd_isa::avx512})
+  const std::string v = e ? e : "automatic";
+  for (auto isa :
+       {fdem::simd_isa::scalar, fdem::simd_isa::avx2, fdem::simd_isa::avx512, fdem::simd_isa::best})
     if (v == fdem::to_string(isa)) return isa;
-  return fdem::simd_isa::best;
+  return fdem::simd_isa::automatic;
 }
 
 struct lattice_size {
@@ -34,7 +36,7 @@ template <class Space, class T> void kernel(benchmark::State& state, lattice_siz
   const auto h = m.hot_view();
   const T dt = static_cast<T>(m.stable_time_step(0.8));
   const fdem::mohr_coulomb_law law{};
-  const fdem::simd_isa isa = fdem::resolve_simd_isa(simd_choice());
+  const fdem::simd_isa isa = fdem::resolve_simd_isa_for<Space>(simd_choice());
   auto sweep = [&] {
 #pragma omp parallel
     for (long k = 0; k < steps_per_call; ++k) {

@@ -114,6 +114,8 @@ if(FDEM_BUILD_TESTS)
       set(FDEM_RUNNER_TEST_EXTRA "-DEXPECT_STDOUT=blocks .*contacts .*lump points .*time step")
       fdem_runner_test(check.${scene} 0 "" check ${scenes}/${scene}.toml)
     endforeach()
+    set(FDEM_RUNNER_TEST_EXTRA "-DEXPECT_STDOUT=plane_strain / mohr_coulomb / adaptive / corner")
+    fdem_runner_test(check.adaptive_damping 0 "" check ${test_scenes}/small_slope_adaptive.toml)
     set(FDEM_RUNNER_TEST_EXTRA "")
     foreach(cmd check run critical-depth)
       fdem_runner_test(${cmd}.bad_typo 2

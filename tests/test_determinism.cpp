@@ -10,6 +10,7 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <cstdlib>
 #include <vector>
 
 using namespace core_scenes;
@@ -185,6 +186,37 @@ TEST_CASE("every instruction set: bitwise the scalar kernel's steps", "[determin
   SECTION("3D, brittle") { check_isas<fdem::space_3d, brittle, double>(300); }
   SECTION("plane strain, dashpots") { check_isas<fdem::plane_strain, dashpot, double>(300); }
   SECTION("3D, elastic") { check_isas<fdem::space_3d, fdem::linear_elastic_law, double>(100); }
+}
+
+TEST_CASE("the default instruction set: scalar in plane strain, AVX2 in 3D; FDEM_SIMD overrides "
+          "it, a bad value is refused by name",
+          "[determinism][simd]") {
+  // `automatic` picks what was measured fastest (lanes.hpp: the plane-strain slope runs faster
+  // scalar, AVX-512 was slower than scalar on both CPUs measured); the results cannot depend on
+  // it (the test above), so only the choice is checked here.
+  ::unsetenv("FDEM_SIMD");
+  auto chosen = [](auto space) {
+    using Space = decltype(space);
+    auto m = jointed_slope<Space, double>();
+    fdem::dynamic_relaxation<fdem::mohr_coulomb_law, fdem::local_damping> st;
+    CHECK(st.simd == fdem::simd_isa::automatic);
+    st.do_steps(m, m.stable_time_step(0.8), 1);
+    return st.simd_in_use();
+  };
+  CHECK(chosen(fdem::plane_strain{}) == fdem::simd_isa::scalar);
+  const bool avx2 = FDEM_HAVE_LANES && fdem::simd_isa_available(fdem::simd_isa::avx2);
+  CHECK(chosen(fdem::space_3d{}) == (avx2 ? fdem::simd_isa::avx2 : fdem::simd_isa::scalar));
+  if (avx2) {
+    ::setenv("FDEM_SIMD", "avx2", 1);
+    CHECK(chosen(fdem::plane_strain{}) == fdem::simd_isa::avx2);
+  }
+  ::setenv("FDEM_SIMD", "scalar", 1);
+  CHECK(chosen(fdem::space_3d{}) == fdem::simd_isa::scalar);
+  ::setenv("FDEM_SIMD", "sse9", 1);
+  CHECK_THROWS_WITH(chosen(fdem::space_3d{}),
+                    Catch::Contains("FDEM_SIMD") && Catch::Contains("sse9") &&
+                        Catch::Contains("scalar, avx2, avx512, best, automatic"));
+  ::unsetenv("FDEM_SIMD");
 }
 
 TEST_CASE("1 and 2 threads: the same relax() result", "[determinism]") {

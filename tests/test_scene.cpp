@@ -702,3 +702,44 @@ TEST_CASE("The shipped 3D scenes build: the benched cut is not uniform along x",
   CHECK_FALSE(runs_plane_strain(wedge));
   CHECK(build_scene_model<space_3d>(wedge).model.num_contacts() > 0);
 }
+
+TEST_CASE("A scene's adaptive damping: the policy with the scene's ratio, the same stages and Ds "
+          "as local damping on the coarse slope, each stable stage in fewer steps",
+          "[scene][damping]") {
+  scene s = presets::with_settings(to_scene(coarse_slope()), coarse_settings());
+  auto local_run = prepare_scene<plane_strain>(s);
+  auto local_stepper = scene_stepper(s);
+  const auto local = critical_depth(local_run, local_stepper);
+
+  s.solver.damping = solver_spec::adaptive;
+  s.solver.damping_coefficient = 1.0;
+  REQUIRE_NOTHROW(validate(s));
+  auto st = scene_stepper<mohr_coulomb_law, adaptive_damping>(s);
+  CHECK(st.damping.ratio == 1.0);
+  auto adaptive_run = prepare_scene<plane_strain>(s);
+  const auto adaptive = critical_depth(adaptive_run, st);
+  // Critically damped relaxation of the lowest mode against Cundall's 0.8: the same stages and
+  // Ds, and every stable stage in fewer steps (here 340-480 against 760-1160). The failed
+  // stages are the other way round (73,540 steps against 5,000, docs/PERFORMANCE.md): a slide
+  // under viscous damping runs at a terminal speed, so relax()'s energy criterion (kinetic
+  // energy rising) does not fire and the failure distance ends the stage.
+  REQUIRE(local.found);
+  REQUIRE(adaptive.found);
+  CHECK(adaptive.depth == local.depth);
+  CHECK(adaptive.failed_depth == local.failed_depth);
+  REQUIRE(adaptive.history.size() == local.history.size());
+  for (std::size_t k = 0; k < local.history.size(); ++k) {
+    const auto &l = local.history[k], &a = adaptive.history[k];
+    INFO("stage " << k << " at " << l.depth << " m: local " << l.relax.steps << " steps, adaptive "
+                  << a.relax.steps);
+    CHECK(a.depth == l.depth);
+    CHECK(a.relax.verdict == l.relax.verdict);
+    if (l.relax.verdict == verdict::stable && l.relax.steps > 40) // 40: two checks, nothing to do
+      CHECK(a.relax.steps < l.relax.steps);
+  }
+
+  // A ratio outside (0, 2] is refused by name.
+  s.solver.damping_coefficient = 0;
+  CHECK_THROWS_WITH(validate(s), Catch::Contains("scene.solver.damping_coefficient") &&
+                                     Catch::Contains("(0, 2] for adaptive damping"));
+}

@@ -105,7 +105,10 @@ std::vector<bad_case> bad_cases() {
        "preset.name = \"table9\" is invalid: is not a preset; known presets:"},
       {"unknown damping", base + "[solver]\ndamping = \"cundall\"\n",
        "solver.damping = \"cundall\" is invalid: must be one of \"local\", \"kinetic\", "
-       "\"viscous\", \"none\""},
+       "\"viscous\", \"none\", \"adaptive\""},
+      {"adaptive damping ratio 3",
+       base + "[solver]\ndamping = \"adaptive\"\ndamping_coefficient = 3\n",
+       "solver.damping_coefficient = 3 is invalid: must be in (0, 2] (of critical)"},
       {"local damping alpha 1", base + "[solver]\ndamping_coefficient = 1\n",
        "solver.damping_coefficient = 1 is invalid: must be in [0, 1) (Cundall's alpha)"},
       {"unknown boundary", base + "[boundaries]\nbottom = \"pinned\"\n",
@@ -406,6 +409,16 @@ TEST_CASE("a preset's keys are checked and a file overrides the preset", "[scene
           .scene;
   CHECK(s.sets[0].dip == deg(70));
   CHECK(s.solver.damping == solver_spec::kinetic);
+  // Adaptive damping's coefficient is a ratio to critical: 1 unless given, never the preset's
+  // local alpha (0.8).
+  const auto a = io::parse_scene_string("[preset]\nname = \"table1\"\ntheta_deg = 65\n[solver]\n"
+                                        "damping = \"adaptive\"\n")
+                     .scene;
+  CHECK(a.solver.damping == solver_spec::adaptive);
+  CHECK(a.solver.damping_coefficient == 1.0);
+  CHECK(io::parse_scene_string("[preset]\nname = \"table1\"\ntheta_deg = 65\n[solver]\n"
+                               "damping = \"adaptive\"\ndamping_coefficient = 0.7\n")
+            .scene.solver.damping_coefficient == 0.7);
   CHECK_THROWS_WITH(io::parse_scene_string("[preset]\nname = \"table1\"\n", "p.toml"),
                     "p.toml:1:1: [preset]: theta_deg is required for preset \"table1\"");
   CHECK_THROWS_WITH(

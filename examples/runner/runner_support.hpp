@@ -111,6 +111,7 @@ inline const std::vector<combination>& compiled_combinations() {
       {s::mohr_coulomb, s::local, "mohr_coulomb", "local"},
       {s::mohr_coulomb, s::kinetic, "mohr_coulomb", "kinetic"},
       {s::mohr_coulomb, s::viscous, "mohr_coulomb", "viscous"},
+      {s::mohr_coulomb, s::adaptive, "mohr_coulomb", "adaptive"},
       {s::elastic, s::local, "elastic", "local"},
   };
   return list;
@@ -122,7 +123,7 @@ inline const char* lump_rule_name(fdem::solver_spec::lump_type r) {
                                          : "centre";
 }
 inline const char* damping_name(fdem::solver_spec::damping_type d) {
-  const char* names[] = {"local", "kinetic", "viscous", "none"};
+  const char* names[] = {"local", "kinetic", "viscous", "none", "adaptive"};
   return names[static_cast<int>(d)];
 }
 inline const char* law_name(fdem::solver_spec::law_type l) {
@@ -159,6 +160,8 @@ template <class F> decltype(auto) dispatch(const fdem::scene& s, F&& f) {
     return in_space(tag<fdem::mohr_coulomb_law>{}, tag<fdem::kinetic_damping>{});
   if (s.solver.law == sp::mohr_coulomb && s.solver.damping == sp::viscous)
     return in_space(tag<fdem::mohr_coulomb_law>{}, tag<fdem::viscous_damping>{});
+  if (s.solver.law == sp::mohr_coulomb && s.solver.damping == sp::adaptive)
+    return in_space(tag<fdem::mohr_coulomb_law>{}, tag<fdem::adaptive_damping>{});
   if (s.solver.law == sp::elastic && s.solver.damping == sp::local)
     return in_space(tag<fdem::linear_elastic_law>{}, tag<fdem::local_damping>{});
   throw fdem::invalid_parameter(

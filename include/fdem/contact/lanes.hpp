@@ -7,6 +7,8 @@
 #include "fdem/detail/require.hpp"
 
 #include <cstdint>
+#include <cstdlib>
+#include <cstring>
 
 // Lanes need GCC (vector extensions, per-function targets and optimize attributes) on x86-64.
 // Clang is left on the scalar path: its contraction of a*b+c is per expression and cannot be
@@ -25,8 +27,10 @@
 namespace fdem {
 
 /// Instruction set of the contact kernel: scalar, AVX2 (4 doubles / 8 floats in a lane group),
-/// AVX-512 F+DQ+VL+BW (8 / 16), or the widest this CPU has. All give bitwise the same results.
-enum class simd_isa { scalar, avx2, avx512, best };
+/// AVX-512 F+DQ+VL+BW (8 / 16), the widest this CPU has (`best`), or `automatic`: the one
+/// measured fastest for the model (see simd_isa_for_model; the environment variable FDEM_SIMD
+/// overrides it without a rebuild). All give bitwise the same results.
+enum class simd_isa { scalar, avx2, avx512, best, automatic };
 
 inline const char* to_string(simd_isa isa) {
   switch (isa) {
@@ -36,8 +40,10 @@ inline const char* to_string(simd_isa isa) {
     return "avx2";
   case simd_isa::avx512:
     return "avx512";
-  default:
+  case simd_isa::best:
     return "best";
+  default:
+    return "automatic";
   }
 }
 
@@ -54,13 +60,14 @@ inline bool simd_isa_available(simd_isa isa) {
     return true;
   }
 #else
-  return isa == simd_isa::scalar || isa == simd_isa::best;
+  return isa == simd_isa::scalar || isa == simd_isa::best || isa == simd_isa::automatic;
 #endif
 }
 
 /// The instruction set `want` stands for: `best` is the widest available; an unavailable one
 /// is refused with its name.
 inline simd_isa resolve_simd_isa(simd_isa want) {
+  if (want == simd_isa::automatic) want = simd_isa::best; // without a model: the widest
   if (want == simd_isa::best) {
     if (simd_isa_available(simd_isa::avx512)) return simd_isa::avx512;
     if (simd_isa_available(simd_isa::avx2)) return simd_isa::avx2;
@@ -69,6 +76,40 @@ inline simd_isa resolve_simd_isa(simd_isa want) {
   detail::require(simd_isa_available(want), "simd instruction set", to_string(want),
                   "is not supported by this CPU or build (use best or scalar)");
   return want;
+}
+
+/// What `automatic` picks for a model of `Space`: AVX2 lanes in 3D where the CPU has AVX2,
+/// scalar in plane strain and without AVX2. Measured (docs/PERFORMANCE.md, "SIMD lanes"): the
+/// plane-strain slope of Table 1 (2,525 blocks, 1 thread) took 25.1 s scalar, 26.1 s AVX2 and
+/// 31.5 s AVX-512 (a plane-strain contact has two points: too little arithmetic for the lanes'
+/// gathers); the 3D step, 1k-64k blocks, AVX2 5-8 % faster than scalar; AVX-512 slower than
+/// scalar on both machines measured (Intel Xeon, AMD Zen 5), so it is never picked unasked.
+template <class Space> simd_isa simd_isa_for_model() {
+  if constexpr (Space::dim == 2) return simd_isa::scalar;
+  return simd_isa_available(simd_isa::avx2) ? simd_isa::avx2 : simd_isa::scalar;
+}
+
+/// FDEM_SIMD from the environment (scalar, avx2, avx512, best, automatic), or automatic when
+/// unset or empty; any other value is refused, naming the variable, the value and the choices.
+inline simd_isa simd_isa_from_environment() {
+  const char* e = std::getenv("FDEM_SIMD");
+  if (e == nullptr || *e == '\0') return simd_isa::automatic;
+  for (auto isa :
+       {simd_isa::scalar, simd_isa::avx2, simd_isa::avx512, simd_isa::best, simd_isa::automatic})
+    if (std::strcmp(e, to_string(isa)) == 0) return isa;
+  detail::require(false, "environment variable FDEM_SIMD", e,
+                  "is not one of scalar, avx2, avx512, best, automatic");
+  return simd_isa::automatic;
+}
+
+/// The instruction set a model of `Space` runs for `want`: `automatic` is FDEM_SIMD's choice
+/// when set, else simd_isa_for_model; the others as resolve_simd_isa.
+template <class Space> simd_isa resolve_simd_isa_for(simd_isa want) {
+  if (want == simd_isa::automatic) {
+    const simd_isa env = simd_isa_from_environment();
+    return env != simd_isa::automatic ? resolve_simd_isa(env) : simd_isa_for_model<Space>();
+  }
+  return resolve_simd_isa(want);
 }
 
 #if FDEM_HAVE_LANES

@@ -4,6 +4,7 @@
 // a hook after each (a stage's equilibrium snapshot for the factor of safety, VTK output).
 #pragma once
 
+#include "fdem/damping/adaptive_damping.hpp"
 #include "fdem/damping/damping_policy.hpp"
 #include "fdem/excavation/scene_plan.hpp"
 #include "fdem/excavation/staged.hpp"
@@ -20,7 +21,7 @@
 namespace fdem {
 
 /// The stepper a scene asks for with the compiled law and damping: the scene's damping
-/// coefficient goes to local (alpha) or viscous (1/s) damping.
+/// coefficient goes to local (alpha), viscous (1/s) or adaptive (ratio to critical) damping.
 template <class Law = mohr_coulomb_law, class Damping = local_damping>
 dynamic_relaxation<Law, Damping> scene_stepper(const scene& s) {
   dynamic_relaxation<Law, Damping> st;
@@ -28,6 +29,8 @@ dynamic_relaxation<Law, Damping> scene_stepper(const scene& s) {
     st.damping.alpha = s.solver.damping_coefficient;
   if constexpr (std::is_same_v<Damping, viscous_damping>)
     st.damping.mass_coefficient = s.solver.damping_coefficient;
+  if constexpr (std::is_same_v<Damping, adaptive_damping>)
+    st.damping.ratio = s.solver.damping_coefficient;
   return st;
 }
 

@@ -50,10 +50,11 @@ public:
   /// Models with fewer active contacts step on one thread: a team's barriers cost more than the
   /// work (results are the same either way).
   int min_parallel_contacts = 256;
-  /// Instruction set of the contact kernel: the widest this CPU has by default. Every choice
-  /// gives bitwise the same results (no FMA contraction in the lanes); laws other than the
-  /// stock ones always run scalar.
-  simd_isa simd = simd_isa::best;
+  /// Instruction set of the contact kernel: by default the one measured fastest for the model
+  /// (simd_isa_for_model; FDEM_SIMD in the environment overrides it). Every choice gives
+  /// bitwise the same results (no FMA contraction in the lanes); laws other than the stock
+  /// ones always run scalar.
+  simd_isa simd = simd_isa::automatic;
 
   dynamic_relaxation() = default;
   dynamic_relaxation(Law l, Damping d) : law(l), damping(d) {}
@@ -78,7 +79,7 @@ public:
       rayleigh_blocks_ = m.num_blocks();
     }
     auto h = m.hot_view();
-    isa_ = lanes_possible(m) ? resolve_simd_isa(simd) : simd_isa::scalar;
+    isa_ = lanes_possible(m) ? resolve_simd_isa_for<Space>(simd) : simd_isa::scalar;
     double* diag = diag_.empty() ? nullptr : diag_.data();
     double* ray = rayleigh_.empty() ? nullptr : rayleigh_.data();
     const int window0 = window_;
@@ -174,6 +175,9 @@ public:
       window_ = 0;
     }
   }
+
+  /// The instruction set the last do_steps ran (after `automatic` and FDEM_SIMD).
+  simd_isa simd_in_use() const { return isa_; }
 
 private:
   /// Lanes need the stock laws and element offsets that fit the gathers' 32-bit indices.

@@ -149,14 +149,16 @@ template <class D> struct has_alpha<D, std::void_t<decltype(D::alpha)>> : std::t
 template <class D, class = void> struct has_mass_coefficient : std::false_type {};
 template <class D>
 struct has_mass_coefficient<D, std::void_t<decltype(D::mass_coefficient)>> : std::true_type {};
+template <class D, class = void> struct has_ratio : std::false_type {};
+template <class D> struct has_ratio<D, std::void_t<decltype(D::ratio)>> : std::true_type {};
 template <class D, class = void> struct has_beta : std::false_type {};
 template <class D> struct has_beta<D, std::void_t<decltype(D::beta)>> : std::true_type {};
 } // namespace detail
 
 /// Adds a stepper's settings: its damping policy and coefficients (local_damping's alpha,
-/// viscous_damping's mass coefficient), the contact law's dashpot beta, and last its type (law,
-/// damping and slots by their mangled names). The instruction set and the thread count are left
-/// out: every choice gives bitwise the same steps.
+/// viscous_damping's mass coefficient, adaptive_damping's ratio), the contact law's dashpot beta,
+/// and last its type (law, damping and slots by their mangled names). The instruction set and the
+/// thread count are left out: every choice gives bitwise the same steps.
 template <class Stepper> void add_settings(run_settings& s, const Stepper& st) {
   if constexpr (detail::has_law_and_damping<Stepper>::value) {
     using damping = std::decay_t<decltype(st.damping)>;
@@ -165,6 +167,7 @@ template <class Stepper> void add_settings(run_settings& s, const Stepper& st) {
     if constexpr (detail::has_alpha<damping>::value) s.add("damping.alpha", st.damping.alpha);
     if constexpr (detail::has_mass_coefficient<damping>::value)
       s.add("damping.mass_coefficient", st.damping.mass_coefficient);
+    if constexpr (detail::has_ratio<damping>::value) s.add("damping.ratio", st.damping.ratio);
     if constexpr (detail::has_beta<law_damping>::value)
       s.add("contact_damping.beta", st.law.damping.beta);
   }

@@ -256,12 +256,18 @@ inline void read_relax(toml_table_reader& r, relax_options& o) {
 inline void read_solver(toml_table_reader& r, solver_spec& s) {
   s.law = static_cast<solver_spec::law_type>(r.choice("law", s.law, {"mohr_coulomb", "elastic"}));
   s.damping = static_cast<solver_spec::damping_type>(
-      r.choice("damping", s.damping, {"local", "kinetic", "viscous", "none"}));
+      r.choice("damping", s.damping, {"local", "kinetic", "viscous", "none", "adaptive"}));
   const bool local = s.damping == solver_spec::local;
-  s.damping_coefficient =
-      r.number("damping_coefficient", s.damping_coefficient,
-               local ? value_range::half_open(0, 1) : value_range::non_negative(),
-               local ? "(Cundall's alpha)" : "1/s");
+  if (s.damping == solver_spec::adaptive) {
+    // Its coefficient is a ratio to critical damping, not the local alpha a preset may carry.
+    s.damping_coefficient =
+        r.number("damping_coefficient", 1.0, value_range::open_closed(0, 2), "(of critical)");
+  } else {
+    s.damping_coefficient =
+        r.number("damping_coefficient", s.damping_coefficient,
+                 local ? value_range::half_open(0, 1) : value_range::non_negative(),
+                 local ? "(Cundall's alpha)" : "1/s");
+  }
   s.lump_rule = static_cast<solver_spec::lump_type>(
       r.choice("lump_rule", s.lump_rule, {"corner", "gauss", "centre"}));
   s.density_scaling = r.boolean("density_scaling", s.density_scaling);

@@ -156,9 +156,9 @@ inline void validate(const scene& s) {
   const auto& v = s.solver;
   require_field(v.law == solver_spec::mohr_coulomb || v.law == solver_spec::elastic,
                 "scene.solver.law", static_cast<int>(v.law), "must be mohr_coulomb or elastic");
-  require_field(v.damping >= solver_spec::local && v.damping <= solver_spec::none,
+  require_field(v.damping >= solver_spec::local && v.damping <= solver_spec::adaptive,
                 "scene.solver.damping", static_cast<int>(v.damping),
-                "must be local, kinetic, viscous or none");
+                "must be local, kinetic, viscous, none or adaptive");
   if (v.damping == solver_spec::local)
     require_field(std::isfinite(v.damping_coefficient) && v.damping_coefficient >= 0 &&
                       v.damping_coefficient < 1,
@@ -168,6 +168,11 @@ inline void validate(const scene& s) {
     require_field(std::isfinite(v.damping_coefficient) && v.damping_coefficient >= 0,
                   "scene.solver.damping_coefficient [1/s]", v.damping_coefficient,
                   "must be finite and >= 0 for viscous damping");
+  if (v.damping == solver_spec::adaptive)
+    require_field(std::isfinite(v.damping_coefficient) && v.damping_coefficient > 0 &&
+                      v.damping_coefficient <= 2,
+                  "scene.solver.damping_coefficient", v.damping_coefficient,
+                  "must be in (0, 2] for adaptive damping (the fraction of critical damping)");
   require_field(v.lump_rule >= solver_spec::corner && v.lump_rule <= solver_spec::centre,
                 "scene.solver.lump_rule", static_cast<int>(v.lump_rule),
                 "must be corner, gauss or centre");

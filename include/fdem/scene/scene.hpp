@@ -85,11 +85,13 @@ struct excavation_spec {
 /// set of compiled combinations and says which it runs.
 struct solver_spec {
   enum law_type { mohr_coulomb, elastic };
-  enum damping_type { local, kinetic, viscous, none };
+  enum damping_type { local, kinetic, viscous, none, adaptive };
   enum lump_type { corner, gauss, centre };
   law_type law = mohr_coulomb;
   damping_type damping = local;
-  double damping_coefficient = 0.8; ///< local: Cundall's alpha; viscous: [1/s]
+  /// local: Cundall's alpha; viscous: [1/s]; adaptive: the fraction of critical damping of the
+  /// estimated lowest mode (adaptive_damping::ratio)
+  double damping_coefficient = 0.8;
   lump_type lump_rule = corner;
   bool density_scaling = true; ///< clipped slivers scaled to the median block's time step
   relax_options relax = [] {
