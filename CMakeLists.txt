@@ -32,6 +32,8 @@ option(FDEM_USE_MPI "Build the MPI sweep runner (fdem::mpi, fdem/sweep/mpi_runne
 option(FDEM_WARNINGS_AS_ERRORS "Add -Werror to fdem's own tests, benchmarks and examples" OFF)
 option(FDEM_NATIVE "Add -march=native to fdem's tests, benchmarks and examples (never exported)"
        OFF)
+set(FDEM_QUICK_TEST_FLAGS "" CACHE STRING
+    "Compile options added after the build type's for the tests that run in about a second (tests/CMakeLists.txt: QUICK; the ci preset: -O0)")
 set(FDEM_EXAMPLE_FLAGS "" CACHE STRING
     "Compile options added after the build type's for the examples and the runner (the ci preset: -O0)")
 

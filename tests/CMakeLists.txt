@@ -8,43 +8,59 @@ target_link_libraries(fdem_catch_main PUBLIC Catch2::Catch2)
 target_compile_features(fdem_catch_main PUBLIC cxx_std_17)
 fdem_target_native(fdem_catch_main)
 
-# fdem_add_test(<name> <source>...): a test executable linking fdem::fdem and the Catch2 main,
-# with fdem's warning flags; each TEST_CASE becomes a CTest test named "<name>.<test case>".
+# fdem_add_test(<name> [QUICK] [COST <c>] <source>...): a test executable linking fdem::fdem and
+# the Catch2 main, with fdem's warning flags; each TEST_CASE becomes a CTest test named
+# "<name>.<test case>".
+#   QUICK: the whole executable runs in about a second; it gets FDEM_QUICK_TEST_FLAGS after the
+#     build type's flags (the sanitized presets: -O0, a third less compile time under ASan+UBSan
+#     for a second or two more of running).
+#   COST <c>: its test cases' CTest COST (ctest -j starts the costliest first), for the ones that
+#     run long enough to leave a tail when started late; <c> is about their seconds under the ci
+#     preset.
 #
 # Tags: test cases tagged [hard] form the stability suite, [slow] marks the longer ones. Nothing
 # in CMake depends on them; select them by running an executable directly, e.g.
 #   build/release/tests/test_xxx "[hard]"      or      build/release/tests/test_xxx "~[slow]"
 function(fdem_add_test name)
-  add_executable(${name} ${ARGN})
+  cmake_parse_arguments(PARSE_ARGV 1 arg "QUICK" "COST" "")
+  add_executable(${name} ${arg_UNPARSED_ARGUMENTS})
   target_link_libraries(${name} PRIVATE fdem::fdem fdem_catch_main)
   fdem_target_warnings(${name})
   fdem_target_native(${name})
+  if(arg_QUICK)
+    separate_arguments(_fdem_quick_flags UNIX_COMMAND "${FDEM_QUICK_TEST_FLAGS}")
+    target_compile_options(${name} PRIVATE ${_fdem_quick_flags})
+  endif()
+  set(_fdem_test_properties "")
+  if(arg_COST)
+    set(_fdem_test_properties PROPERTIES COST ${arg_COST})
+  endif()
   # Catch2 v2's catch_discover_tests() has no DISCOVERY_TIMEOUT option (that came with Catch2 v3)
   # and lists the test cases at build time without any timeout, so none is passed here.
-  catch_discover_tests(${name} TEST_PREFIX "${name}.")
+  catch_discover_tests(${name} TEST_PREFIX "${name}." ${_fdem_test_properties})
 endfunction()
 
 # ---- test executables: add one line per test file ----------------------------------------------
-fdem_add_test(test_version test_version.cpp)
-fdem_add_test(test_build_config test_build_config.cpp)
-fdem_add_test(test_lem test_lem.cpp)
-fdem_add_test(test_geometry test_geometry.cpp)
-fdem_add_test(test_contacts test_contacts.cpp)
-fdem_add_test(test_incline test_incline.cpp)
-fdem_add_test(test_sweep test_sweep.cpp)
-fdem_add_test(test_toppling test_toppling.cpp)
-fdem_add_test(test_elastic test_elastic.cpp)
+fdem_add_test(test_version QUICK test_version.cpp)
+fdem_add_test(test_build_config QUICK test_build_config.cpp)
+fdem_add_test(test_lem QUICK test_lem.cpp)
+fdem_add_test(test_geometry QUICK test_geometry.cpp)
+fdem_add_test(test_contacts QUICK test_contacts.cpp)
+fdem_add_test(test_incline QUICK test_incline.cpp)
+fdem_add_test(test_sweep QUICK test_sweep.cpp)
+fdem_add_test(test_toppling QUICK test_toppling.cpp)
+fdem_add_test(test_elastic QUICK test_elastic.cpp)
 fdem_add_test(test_oscillation test_oscillation.cpp)
-fdem_add_test(test_damping test_damping.cpp)
-fdem_add_test(test_hard_cases test_hard_cases.cpp)
-fdem_add_test(test_hard_cases_time test_hard_cases_time.cpp)
+fdem_add_test(test_damping QUICK test_damping.cpp)
+fdem_add_test(test_hard_cases QUICK test_hard_cases.cpp)
+fdem_add_test(test_hard_cases_time QUICK test_hard_cases_time.cpp)
 fdem_add_test(test_scene test_scene.cpp)
-fdem_add_test(test_hard_cases_slope test_hard_cases_slope.cpp)
+fdem_add_test(test_hard_cases_slope QUICK test_hard_cases_slope.cpp)
 fdem_add_test(test_bad_input test_bad_input.cpp)
 fdem_add_test(test_strength test_strength.cpp)
 fdem_add_test(test_plane_strain_vs_3d test_plane_strain_vs_3d.cpp)
 fdem_add_test(test_determinism test_determinism.cpp)
-fdem_add_test(test_slope test_slope.cpp)
+fdem_add_test(test_slope COST 166 test_slope.cpp) # "march refinement ...": 166 s under ci (session 4)
 fdem_add_test(test_factor_of_safety test_factor_of_safety.cpp)
 fdem_add_test(test_fuzz_geometry test_fuzz_geometry.cpp)
 fdem_add_test(test_checkpoint test_checkpoint.cpp)
