@@ -43,7 +43,11 @@ if(tomlplusplus_FOUND)
                    runner/cmd_critical_depth.cpp runner/cmd_tilt.cpp runner/cmd_fos.cpp
                    runner/cmd_probability.cpp)
   target_link_libraries(fdem_runner PRIVATE tomlplusplus::tomlplusplus)
-  set_target_properties(fdem_runner PROPERTIES OUTPUT_NAME fdem)
+  # One TU (a unity build): the seven share runner_support.hpp's and the scene headers'
+  # instantiations, which each would otherwise compile again (ci preset: 53-73 CPU-s for the
+  # unity TU; six of the seven alone took 228).
+  set_target_properties(fdem_runner PROPERTIES OUTPUT_NAME fdem UNITY_BUILD ON
+                                               UNITY_BUILD_BATCH_SIZE 0)
   install(TARGETS fdem_runner RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()
 
