@@ -74,6 +74,53 @@ TEST_CASE("vertical-column plan: depths every step, the face at D / tan alpha, f
   }
 }
 
+TEST_CASE("joint_set::offset_through puts a set-1 lattice plane through the toe of a cut",
+          "[slope][generation]") {
+  // The toe of a vertical-column cut at D is (D / tan(alpha), z_toe) (the face at y_face, the
+  // floor at the toe level); with set 1's offset from offset_through(toe) the generated lattice
+  // has a plane there: no block straddles it and set-1 faces lie on it beside the toe.
+  const auto g = slope_geometry::paper_fig2(deg(45));
+  for (const double depth : {8.0, 24.0, 31.0}) {
+    const auto region = excavation_procedure::vertical().at(g, depth);
+    CHECK(region.toe().x() == Approx(depth / std::tan(g.alpha)));
+    CHECK(region.toe().y() == g.base);
+    auto s = one_set_scene(g, 65, 0.13e6);
+    const Eigen::Vector3d toe(0.0, region.toe().x(), region.toe().y());
+    s.offsets[0] = s.joint_sets()[0].offset_through(toe);
+    const auto set1 = s.joint_sets()[0];
+    CHECK(set1.normal().dot(toe) == set1.offset); // the plane passes through the toe
+    // Unchanged by a point anywhere on that plane, and the plane one spacing away is a lattice
+    // plane too: the offsets differ by a multiple of the spacing, so they give the same planes.
+    const Eigen::Vector3d along(3.0, std::cos(s.theta), std::sin(s.theta)); // in the plane
+    CHECK(set1.offset_through(toe + 7.0 * along) == Approx(set1.offset).margin(1e-12 * 100));
+    CHECK(set1.offset_through(toe + set1.spacing * set1.normal()) ==
+          Approx(set1.offset + set1.spacing));
+    const auto sm = make_slope_model<plane_strain>(s);
+    const auto& m = sm.model;
+    // Distances from that plane in the section (y, z): n's (y, z) part; 1e-9 m is rounding of
+    // coordinates ~1e2 m (the cells are cut from the planes, ~1e-14 relative).
+    const Eigen::Vector2d n(set1.normal().y(), set1.normal().z());
+    auto side = [&](const Eigen::Vector2d& v) { return n.dot(v) - set1.offset; };
+    int straddling = 0, on_plane_near_toe = 0;
+    for (int b = 0; b < m.num_blocks(); ++b) {
+      const auto& o = m.shape(b).outline;
+      double lo = 1e300, hi = -1e300;
+      for (std::size_t i = 0; i < o.size(); ++i) {
+        lo = std::min(lo, side(o[i]));
+        hi = std::max(hi, side(o[i]));
+        const auto& w = o[(i + 1) % o.size()];
+        if (m.shape(b).edge_tag[i] == 0 && std::abs(side(o[i])) < 1e-9 &&
+            std::abs(side(w)) < 1e-9 && (o[i] - region.toe()).norm() < 3.0)
+          ++on_plane_near_toe;
+      }
+      straddling += lo < -1e-9 && hi > 1e-9;
+    }
+    INFO("D " << depth << " m");
+    CHECK(straddling == 0);
+    CHECK(on_plane_near_toe >= 2); // the cells on either side of the plane at the toe
+  }
+}
+
 TEST_CASE("horizontal-layer plan: the face at the final position, the floor lowered from the top",
           "[slope][excavation]") {
   const auto g = slope_geometry::paper_fig2(deg(45));

@@ -17,6 +17,9 @@ struct cut {
   double y_face = 0.0;
   double z_floor = 0.0;
   bool contains(const Eigen::Vector2d& yz) const { return yz.x() < y_face && yz.y() > z_floor; }
+  /// The toe of the cut, (y, z) = (y_face, z_floor): the foot of its face, where the plane of
+  /// Eq. 8's wedge passes (a vertical column at depth D: (D / tan(alpha), z_toe)).
+  Eigen::Vector2d toe() const { return {y_face, z_floor}; }
 };
 
 /// The most stages a plan or a critical-depth search may have: a step so small that it would

@@ -27,6 +27,11 @@ struct joint_set {
             std::cos(dip)};
   }
 
+  /// The offset that puts one plane of this set through the point `p`: n . p (the other planes
+  /// follow every `spacing` from it). Any offset a multiple of the spacing away gives the same
+  /// planes; this one is the plane through `p` itself, to rounding.
+  double offset_through(const Eigen::Vector3d& p) const { return normal().dot(p); }
+
   /// Throws invalid_parameter naming the first bad value.
   void validate() const {
     detail::require_finite("joint_set.dip_direction [rad]", dip_direction);

@@ -220,7 +220,7 @@ inline std::vector<joint_set> scene_joint_sets(const scene& s) {
     js.spacing = j.spacing;
     js.material = j.material;
     js.name = j.name;
-    js.offset = std::isnan(j.offset) ? js.normal().dot(ref) : j.offset;
+    js.offset = std::isnan(j.offset) ? js.offset_through(ref) : j.offset;
     out.push_back(js);
   }
   return out;

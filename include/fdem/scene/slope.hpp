@@ -70,7 +70,7 @@ struct slope_scene {
       s.spacing = spacing[k];
       s.material = materials[k];
       s.name = names[k];
-      s.offset = std::isnan(offsets[k]) ? s.normal().dot(toe) : offsets[k];
+      s.offset = std::isnan(offsets[k]) ? s.offset_through(toe) : offsets[k];
       sets.push_back(s);
     }
     return sets;
