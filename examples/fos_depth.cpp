@@ -4,6 +4,9 @@
 // one (set 1 the joint, sets 2 and 3 intact rock). Stages every 4 m until the first that fails;
 // that stage's F (< 1) comes from its start (the cut made, not yet relaxed). Three sets also get
 // the depths of Table 1 (the paper's DEM depth and fdem's), each a branch off the 4 m path.
+// One set also gets the like-for-like comparison with Eq. 8 (--toe, on by default): at each
+// depth a fresh model whose set-1 lattice is shifted so that one plane passes through that cut's
+// toe (the plane Eq. 8 assumes), excavated along the same stages, then F the same way.
 #include "common/slope_support.hpp"
 
 #include "fdem/stability/factor_of_safety.hpp"
@@ -39,20 +42,53 @@ struct config {
   double stage_seconds = 0;
 };
 
-/// One F: a depth of a config.
+/// One F: a depth of a config, and (one set, --toe) the same depth on the toe-anchored lattice.
 struct point {
   std::size_t cfg, at;
   fos_result r;
   double wall = 0;
+  struct anchored {
+    bool run = false;          ///< computed (one set, --toe yes)
+    bool stable = false;       ///< the stage at this depth stood at full strength
+    double failed_depth = NAN; ///< an earlier stage of the path failed here: no F
+    fos_result r;
+    double wall = 0;
+  } toe;
 };
+
+/// Excavates `sm` to `depth` (vertical columns) from its current state and relaxes: the
+/// stage's equilibrium, or its start (the cut made, not relaxed) when it does not stand.
+config::depth_state stage_to(slope_model<plane_strain>& sm, example::stepper& stp,
+                             const relax_options& rx, double depth) {
+  excavate(sm, excavation_procedure::vertical().at(sm.scene.geometry, depth));
+  const state start = sm.model.save();
+  sm.model.begin_stage();
+  const bool stable = relax(stp, sm.model, rx).verdict == verdict::stable;
+  return {depth, stable, stable ? sm.model.save() : start};
+}
+
+/// The model of a slope scene with the examples' settings, its relaxation options set (time step
+/// of the density scaling, failure distance) and the unexcavated slope relaxed under gravity.
+std::unique_ptr<slope_model<plane_strain>> standing_slope(const slope_scene& sc,
+                                                          const example::dem_settings& d,
+                                                          example::stepper& stp,
+                                                          relax_options& rx) {
+  rx.energy_window_steps = d.energy_window_steps;
+  auto sm = std::make_unique<slope_model<plane_strain>>(example::build(sc, d, rx));
+  rx = slope_relax_defaults(sm->scene, rx);
+  sm->model.begin_stage();
+  if (relax(stp, sm->model, rx).verdict != verdict::stable)
+    throw std::runtime_error("the unexcavated slope does not stand");
+  return sm;
+}
 
 } // namespace
 
 int main(int argc, char** argv) try {
   const example::stopwatch clock;
-  std::string thetas_text, step_text, tol_text, sets_text = "3,1", parallel_mode = "auto",
-                                                tensile = "0.6", at_text, per_round_text,
-                                                reduce_tensile = "yes", reduce_intact = "no";
+  std::string thetas_text, step_text, tol_text,
+      sets_text = "3,1", parallel_mode = "auto", tensile = "0.6", at_text, per_round_text,
+      reduce_tensile = "yes", reduce_intact = "no", toe_text = "yes";
   const auto opt = example::parse_with(
       argc, argv, "fos_depth",
       {{"--theta", "comma-separated joint inclinations [deg] (default 60,65,70,75)", &thetas_text,
@@ -74,6 +110,10 @@ int main(int argc, char** argv) try {
         example::one_of({"yes", "no"})},
        {"--reduce-intact", "yes|no: reduce the intact rock's strength too (default no)",
         &reduce_intact, example::one_of({"yes", "no"})},
+       {"--toe",
+        "yes|no: one set also on a lattice shifted to put a set-1 plane through each cut's toe, "
+        "column fos_dem_toe (default yes)",
+        &toe_text, example::one_of({"yes", "no"})},
        {"--parallel", example::parallel_help(), &parallel_mode,
         example::one_of({"auto", "across", "inside"})}});
   example::apply_threads(opt);
@@ -92,6 +132,7 @@ int main(int argc, char** argv) try {
   };
   const bool cut_tensile = yes_no("--reduce-tensile", reduce_tensile);
   const bool cut_intact = yes_no("--reduce-intact", reduce_intact);
+  const bool toe = yes_no("--toe", toe_text);
   auto list = [](const std::string& text, const std::string& name) {
     std::vector<double> v;
     std::stringstream ss(text);
@@ -141,28 +182,17 @@ int main(int argc, char** argv) try {
   example::run_jobs(cfgs.size(), cost, parallel_mode, [&](std::size_t i) {
     auto& c = cfgs[i];
     const example::stopwatch t;
-    c.relax.energy_window_steps = d.energy_window_steps;
-    c.sm = std::make_unique<slope_model<plane_strain>>(
-        example::build(example::scene(c.g, c.theta, j, c.sets, d), d, c.relax));
+    example::stepper stp;
+    c.sm = standing_slope(example::scene(c.g, c.theta, j, c.sets, d), d, stp, c.relax);
     auto& sm = *c.sm;
     c.blocks = sm.model.num_blocks();
-    c.relax = slope_relax_defaults(sm.scene, c.relax);
-    const auto proc = excavation_procedure::vertical();
-    example::stepper stp;
-    sm.model.begin_stage();
-    if (relax(stp, sm.model, c.relax).verdict != verdict::stable)
-      throw std::runtime_error("the unexcavated slope does not stand");
     // Excavates to `depth` from the current state and relaxes; records the stage's state.
     auto stage = [&](double depth) {
-      excavate(sm, proc.at(sm.scene.geometry, depth));
-      const state start = sm.model.save();
-      sm.model.begin_stage();
-      const bool stable = relax(stp, sm.model, c.relax).verdict == verdict::stable;
-      c.states.push_back({depth, stable, stable ? sm.model.save() : start});
-      return stable;
+      c.states.push_back(stage_to(sm, stp, c.relax, depth));
+      return c.states.back().stable;
     };
     double prev = 0;
-    const double top = proc.max_depth(sm.scene.geometry);
+    const double top = excavation_procedure::vertical().max_depth(sm.scene.geometry);
     for (double depth = step; depth <= top + 1e-9; depth += step) {
       for (const double e : c.extra_depths)
         if (e > prev && e < depth) {
@@ -188,7 +218,7 @@ int main(int argc, char** argv) try {
   for (std::size_t i = 0; i < cfgs.size(); ++i)
     for (std::size_t k = 0; k < cfgs[i].states.size(); ++k) {
       if (!std::isnan(at) && cfgs[i].states[k].depth != at) continue;
-      pts.push_back({i, k, {}, 0});
+      pts.push_back({i, k, {}, 0, {}});
       cost.push_back(static_cast<double>(cfgs[i].blocks));
     }
   // Output order (theta, three sets first, depth); the CSV is rewritten after every point, so a
@@ -216,27 +246,41 @@ int main(int argc, char** argv) try {
     return lem::factor_of_safety_triangle(alpha, deg(c.theta), c.states[p.at].depth, st,
                                           example::unit_weight);
   };
+  // A row's F on the toe-anchored lattice: NaN when not run or when an earlier stage failed.
+  auto toe_fos = [](const point& p) { return p.toe.run ? p.toe.r.fos : NAN; };
   std::vector<char> done(pts.size(), 0);
   auto write_csv = [&]() {
-    example::csv out("theta_deg,sets,depth_m,fos_dem,fos_lem");
-    for (std::size_t q = 0; q < pts.size(); ++q)
-      if (done[q])
-        out.row(cfgs[pts[q].cfg].theta, cfgs[pts[q].cfg].sets,
-                cfgs[pts[q].cfg].states[pts[q].at].depth, pts[q].r.fos, lem_at(pts[q]));
+    example::csv out(std::string("theta_deg,sets,depth_m,fos_dem,fos_lem") +
+                     (toe ? ",fos_dem_toe" : ""));
+    for (std::size_t q = 0; q < pts.size(); ++q) {
+      if (!done[q]) continue;
+      const auto& p = pts[q];
+      const auto& c = cfgs[p.cfg];
+      if (toe)
+        out.row(c.theta, c.sets, c.states[p.at].depth, p.r.fos, lem_at(p), toe_fos(p));
+      else
+        out.row(c.theta, c.sets, c.states[p.at].depth, p.r.fos, lem_at(p));
+    }
     out.write(dir + "/fos_depth.csv");
+  };
+  // The search's settings for a slope with its relaxation options.
+  auto fos_settings = [&](const config& c, const relax_options& rx) {
+    fos_options o;
+    o.tolerance = tolerance;
+    o.trials_per_round = per_round;
+    o.reduce_tensile = cut_tensile;
+    o.relax = rx;
+    if (!cut_intact) // the joint sets only; intact rock keeps its strength (Eq. 8's wedge)
+      for (int k = 0; k < c.sets; ++k)
+        o.materials.push_back(k);
+    return o;
   };
   const auto mode = example::run_jobs(pts.size(), cost, parallel_mode, [&](std::size_t q) {
     auto& p = pts[q];
     const auto& c = cfgs[p.cfg];
     const example::stopwatch t;
     auto m = c.sm->model;
-    fos_options o;
-    o.tolerance = tolerance;
-    o.trials_per_round = per_round;
-    o.relax = c.relax;
-    for (int k = 0; k < c.sets; ++k)
-      o.materials.push_back(k); // the joint sets; intact rock keeps its strength (Eq. 8's wedge)
-    p.r = factor_of_safety(m, example::stepper{}, c.states[p.at].s, o);
+    p.r = factor_of_safety(m, example::stepper{}, c.states[p.at].s, fos_settings(c, c.relax));
     p.wall = t.seconds();
     std::ostringstream line;
     line << "theta " << c.theta << ", " << c.sets << " set(s), D " << c.states[p.at].depth
@@ -252,9 +296,60 @@ int main(int argc, char** argv) try {
     }
   });
 
-  example::text_table t{{"theta [deg]", "sets", "D [m]", "stage at full strength", "DEM F",
-                         "bracket", "Eq. 8 F", "DEM vs Eq. 8", "trials", "wall [s]"},
-                        {}};
+  // Phase 3 (--toe, one set): each depth D on a fresh model whose set-1 lattice is shifted so that
+  // one plane passes through the toe of the cut at D (cut::toe(): (D / tan(alpha), z_toe)), the
+  // plane of Eq. 8's wedge, excavated along the same stages (every `step`, then D), F the same way.
+  std::vector<std::size_t> anchored;
+  cost.clear();
+  for (std::size_t q = 0; q < pts.size() && toe; ++q)
+    if (cfgs[pts[q].cfg].sets == 1) {
+      anchored.push_back(q);
+      cost.push_back(cfgs[pts[q].cfg].blocks * (cfgs[pts[q].cfg].states[pts[q].at].depth + step));
+    }
+  example::run_jobs(anchored.size(), cost, parallel_mode, [&](std::size_t i) {
+    auto& p = pts[anchored[i]];
+    const auto& c = cfgs[p.cfg];
+    const double depth = c.states[p.at].depth;
+    const example::stopwatch t;
+    auto sc = example::scene(c.g, c.theta, j, c.sets, d);
+    const Eigen::Vector2d at_toe = excavation_procedure::vertical().at(c.g, depth).toe();
+    sc.offsets[0] = sc.joint_sets()[0].offset_through({0.0, at_toe.x(), at_toe.y()});
+    example::stepper stp;
+    relax_options rx;
+    const auto sm = standing_slope(sc, d, stp, rx);
+    config::depth_state here{0, true, {}};
+    for (double z = step; z < depth - 1e-9 && here.stable; z += step)
+      here = stage_to(*sm, stp, rx, z);
+    if (!here.stable)
+      p.toe.failed_depth = here.depth;
+    else {
+      here = stage_to(*sm, stp, rx, depth);
+      p.toe.stable = here.stable;
+      p.toe.r = factor_of_safety(sm->model, example::stepper{}, here.s, fos_settings(c, rx));
+    }
+    p.toe.wall = t.seconds();
+    p.toe.run = true;
+    std::ostringstream line;
+    line << "theta " << c.theta << ", " << c.sets << " set, toe-anchored, D " << depth << " m: ";
+    if (std::isnan(p.toe.failed_depth))
+      line << "F " << example::fixed(p.toe.r.fos, 3) << " (" << p.toe.r.trials << " trials, ";
+    else
+      line << "the " << p.toe.failed_depth << " m stage failed before it (";
+    line << example::fixed(p.toe.wall, 1) << " s)\n";
+    example::say(line.str());
+#ifdef _OPENMP
+#pragma omp critical(fos_depth_csv)
+#endif
+    write_csv();
+  });
+
+  std::vector<std::string> head{"theta [deg]", "sets",    "D [m]",   "stage at full strength",
+                                "DEM F",       "bracket", "Eq. 8 F", "DEM vs Eq. 8",
+                                "trials",      "wall [s]"};
+  if (toe)
+    for (const char* h : {"toe: stage", "toe: DEM F", "toe vs Eq. 8", "toe: wall [s]"})
+      head.emplace_back(h);
+  example::text_table t{head, {}};
   std::map<double, std::vector<std::string>> per_theta; // gnuplot data rows per theta
   for (const auto& p : pts) {
     const auto& c = cfgs[p.cfg];
@@ -263,18 +358,37 @@ int main(int argc, char** argv) try {
     std::ostringstream row;
     row.precision(10);
     row << c.sets << "," << ds.depth << "," << p.r.fos << "," << lem;
+    if (toe) row << "," << toe_fos(p);
     per_theta[c.theta].push_back(row.str());
-    t.add({example::fixed(c.theta, 0), std::to_string(c.sets), example::fixed(ds.depth, 1),
-           ds.stable ? "stable" : "failed", example::fixed(p.r.fos, 3),
-           "[" + example::fixed(p.r.stable_factor, 3) + ", " +
-               example::fixed(p.r.failed_factor, 3) + "]",
-           example::fixed(lem, 3), example::percent(p.r.fos, lem), std::to_string(p.r.trials),
-           example::fixed(p.wall, 1)});
+    std::vector<std::string> cells{example::fixed(c.theta, 0),
+                                   std::to_string(c.sets),
+                                   example::fixed(ds.depth, 1),
+                                   ds.stable ? "stable" : "failed",
+                                   example::fixed(p.r.fos, 3),
+                                   "[" + example::fixed(p.r.stable_factor, 3) + ", " +
+                                       example::fixed(p.r.failed_factor, 3) + "]",
+                                   example::fixed(lem, 3),
+                                   example::percent(p.r.fos, lem),
+                                   std::to_string(p.r.trials),
+                                   example::fixed(p.wall, 1)};
+    if (toe) {
+      const auto& a = p.toe;
+      cells.push_back(!a.run ? "-"
+                      : !std::isnan(a.failed_depth)
+                          ? "failed at " + example::fixed(a.failed_depth, 1)
+                      : a.stable ? "stable"
+                                 : "failed");
+      cells.push_back(example::fixed(toe_fos(p), 3));
+      cells.push_back(example::percent(toe_fos(p), lem));
+      cells.push_back(a.run ? example::fixed(a.wall, 1) : "-");
+    }
+    t.add(cells);
   }
 
   for (const auto& [theta, rows] : per_theta) {
     const std::string base = dir + "/fos_depth_theta" + example::fixed(theta, 0);
-    std::string data = "sets,depth_m,fos_dem,fos_lem\n";
+    std::string data =
+        std::string("sets,depth_m,fos_dem,fos_lem") + (toe ? ",fos_dem_toe" : "") + "\n";
     for (const auto& r : rows)
       data += r + "\n";
     io::write_file_atomic(base + ".dat", data);
@@ -295,7 +409,11 @@ int main(int argc, char** argv) try {
        << base
        << ".dat' skip 1 using 2:($1 == 3 ? $3 : 1/0) with linespoints pt 7 ps 1.2 lw 2 lc rgb "
           "'red' title 'DEM, three sets of joints', '' skip 1 using 2:($1 == 1 ? $3 : 1/0) with "
-          "linespoints pt 5 ps 1.2 lw 2 lc rgb 'blue' title 'DEM, one set (sets 2, 3 intact)'\n";
+          "linespoints pt 5 ps 1.2 lw 2 lc rgb 'blue' title 'DEM, one set (sets 2, 3 intact)'";
+    if (toe)
+      gp << ", '' skip 1 using 2:($1 == 1 ? $5 : 1/0) with linespoints pt 9 ps 1.4 lw 2 lc rgb "
+            "'dark-green' title 'DEM, one set, a set-1 plane through the toe of each cut'";
+    gp << "\n";
     example::gnuplot(base + ".gp", gp.str());
   }
 
@@ -308,7 +426,11 @@ int main(int argc, char** argv) try {
             << "stages every " << step << " m; 'failed' rows: F of that stage from its start; "
             << (mode == sweep::parallelism::across_points ? "points in parallel"
                                                           : "every thread inside each point")
-            << ".\n";
+            << "."
+            << (toe ? " toe: one set on a lattice with a set-1 plane through that cut's toe (a "
+                      "fresh model per depth, the same stages)."
+                    : "")
+            << "\n";
   t.print();
   std::cout << "CSV " << dir << "/fos_depth.csv, plots " << dir << "/fos_depth_theta*.png\n"
             << "wall time: " << clock.seconds() << " s\n";
