@@ -320,9 +320,8 @@ TEST_CASE("one joint set, a set-1 plane through the cut's toe: DEM F within 5 % 
           "[fos][slope][slow]") {
   // Like for like with Eq. 8: at each depth a lattice whose set-1 plane passes through the toe
   // of that cut (wedge_model's toe_depth), excavated in 8 m stages (two at most: the sanitized
-  // build runs this), F from the last stage's equilibrium. Measured (session 5): -2.8 % at 16 m,
-  // -3.4 % at 24 m; 8 m is left out: -8.3 % (fos_depth: -8.6 % with c 0.2 MPa, the same with
-  // sigma_t 60 MPa and with energy windows of 4000 steps; docs/REPRODUCTION.md).
+  // build runs this), F from the last stage's equilibrium. 8 m is left out: -8.3 % (fos_depth:
+  // -8.6 % with c 0.2 MPa, the same with sigma_t 60 MPa and with energy windows of 4000 steps).
   for (const double d : {16.0, 24.0}) {
     fdem::relax_options relax;
     auto sm = wedge_model(relax, d);
@@ -335,9 +334,12 @@ TEST_CASE("one joint set, a set-1 plane through the cut's toe: DEM F within 5 % 
     const auto o = wedge_fos_options(relax);
     const auto r = fdem::factor_of_safety(sm.model, st, o);
     // 5 % (issue 11's figure) = the search's half bracket (0.005 / F: 0.3-0.4 % at F 1.3-1.9)
-    // plus the discretisation left once the plane is the one Eq. 8 assumes, measured at 2.8-3.4 %
-    // here and 1.3-3.5 % from 24 to 52 m in fos_depth (docs/REPRODUCTION.md): the DEM's wedge
-    // behaves as one 0.5-1 m deeper than the cut.
+    // plus the discretisation left once the plane is the one Eq. 8 assumes, measured at 2.8 and
+    // 3.4 % here and -0.8 to -3.6 % at 16-52 m in fos_depth's theta 65 deg column: the cells on
+    // the plane whose centroid lies in front of the face go with the excavation, so the wedge
+    // slides on a plane about 2 m shorter than Eq. 8's (docs/REPRODUCTION.md, measured there as
+    // the rigid-body LEM of the blocks that move). That shortfall is fixed, so it is 16 % of the
+    // plane at 8 m (hence 8 m's -8.3 %) and grows with tan(theta) (theta 75 deg: -8 % at 32 m).
     const double tol = 0.05;
     INFO("D " << d << " m: DEM F " << r.fos << " [" << r.stable_factor << ", " << r.failed_factor
               << "], Eq. 8 " << eq8(d) << " (" << 100 * (r.fos / eq8(d) - 1) << " %), " << r.trials
