@@ -86,16 +86,25 @@ FDEM_INLINE void trial_points(const Mat& mat, const X* area, const X (&dun)[P],
       // Bitwise ors, no branch per point; mag2 > fmax2 implies the limit test (fmax2 >= 0).
       X fmax = fn[k] * mat.tan_phi + mat.cohesion * area[k];
       clamp_non_negative(fmax);
-      X mag2{};
-      for (int q = 0; q < NS; ++q)
+      // 0 + s0^2 would be s0^2 bitwise (a square is never -0): start from it.
+      X mag2 = s[k][0] * s[k][0];
+      for (int q = 1; q < NS; ++q)
         mag2 += s[k][q] * s[k][q];
       const X fmax2 = fmax * fmax, zero{}, tension = -fn[k], tensile = mat.tensile * area[k],
               limit = fmax2 * T_of<X>(1 - 1e-9);
-      M torn, loaded, at_limit;
-      greater(torn, tension, tensile);
-      greater(loaded, mag2, zero);
-      greater_equal(at_limit, mag2, limit);
-      special |= (flags[k] & static_cast<int>(point_broken)) | torn | (loaded & at_limit);
+      if constexpr (std::is_arithmetic_v<X>) {
+        // 0/1 ints in one expression, as 57ec6e0 had it: the compiler may branch on the last
+        // point's limit test, fewer instructions than the lanes' masks below.
+        special |= (flags[k] & static_cast<int>(point_broken)) |
+                   static_cast<int>(tension > tensile) |
+                   (static_cast<int>(mag2 > zero) & static_cast<int>(mag2 >= limit));
+      } else {
+        M torn, loaded, at_limit;
+        greater(torn, tension, tensile);
+        greater(loaded, mag2, zero);
+        greater_equal(at_limit, mag2, limit);
+        special |= (flags[k] & static_cast<int>(point_broken)) | torn | (loaded & at_limit);
+      }
     }
   }
 }
@@ -280,12 +289,13 @@ FDEM_INLINE void add_to_block(T* FDEM_RESTRICT acc, const Kin& k, T sgn, const T
   }
 }
 
+/// Adds a contact's force f and moment mo (on block j, about p) to the sums of its blocks i and
+/// j (states ki, kj) as `Scatter` says.
 template <class Space, scatter Scatter, class Hot, class Kin, class T>
-FDEM_INLINE void scatter_forces(const Hot& h, int c, const Kin& ki, const Kin& kj, const T* p,
-                                const T* f, const T* mo) {
+FDEM_INLINE void scatter_forces(const Hot& h, std::ptrdiff_t i, std::ptrdiff_t j, const Kin& ki,
+                                const Kin& kj, const T* p, const T* f, const T* mo) {
   constexpr int D = Space::dim, W = Space::dim + Space::rot;
   if constexpr (Scatter != scatter::none) {
-    const std::ptrdiff_t i = h.ci[c], j = h.cj[c];
     if (Scatter == scatter::both || i > j) add_to_block<D>(h.acc + i * W, ki, T(-1), p, f, mo);
     if (Scatter == scatter::both || j > i) add_to_block<D>(h.acc + j * W, kj, T(1), p, f, mo);
   }
@@ -302,17 +312,21 @@ template <class Space, class Hot> FDEM_INLINE void scatter_to_earlier(const Hot&
                   h.out_m + R * cc);
 }
 
-/// Contact c of the hot view `h`: updates the points' shear forces and flags, returns the force
-/// f on block j (global axes) and its moment mo about the patch centroid.
-template <class Space, class Law, class Hot, class T>
-FDEM_INLINE void contact_force_of(const Hot& h, const Law& law, T dt, int c, T (&f)[Space::dim],
-                                  T (&mo)[Space::rot]) {
+/// Contact c of the hot view `h` between blocks ki and kj: updates the points' shear forces and
+/// flags, returns the force f on block j (global axes) and its moment mo about the patch centroid.
+template <class Space, class Law, class Hot, class Kin, class T>
+FDEM_INLINE void contact_force_of(const Hot& h, const Law& law, T dt, int c, const Kin& ki,
+                                  const Kin& kj, T (&f)[Space::dim], T (&mo)[Space::rot]) {
   constexpr int D = Space::dim, P = Space::points, NS = Space::shear;
   const std::ptrdiff_t cc = c;
-  const auto& ki = h.kin[h.ci[cc]];
-  const auto& kj = h.kin[h.cj[cc]];
-  const T* FDEM_RESTRICT n = h.normal + D * cc;
-  const T* FDEM_RESTRICT t1 = D == 3 ? h.tangent + 3 * cc : n;
+  // The frame in locals: the flags' byte stores may alias any array, so combine_points would
+  // load it again through a pointer.
+  T n[D], t1v[D];
+  for (int d = 0; d < D; ++d) {
+    n[d] = h.normal[D * cc + d];
+    if constexpr (D == 3) t1v[d] = h.tangent[D * cc + d];
+  }
+  const T* t1 = D == 3 ? t1v : n;
   const T* FDEM_RESTRICT oa = h.off_a + cc * P;
   const T* FDEM_RESTRICT ob = D == 3 ? h.off_b + cc * P : oa;
   T t2[3], dun[P], dvn[P], dvs[P][NS], fn[P], fso[P][NS];
@@ -321,23 +335,37 @@ FDEM_INLINE void contact_force_of(const Hot& h, const Law& law, T dt, int c, T (
                          h.fs + cc * P * NS, h.flags + cc * P, fn, fso);
   combine_points<Space>(n, t1, t2, oa, ob, fn, fso, f, mo);
 }
+template <class Space, class Law, class Hot, class T>
+FDEM_INLINE void contact_force_of(const Hot& h, const Law& law, T dt, int c, T (&f)[Space::dim],
+                                  T (&mo)[Space::rot]) {
+  const std::ptrdiff_t cc = c;
+  contact_force_of<Space>(h, law, dt, c, h.kin[h.ci[cc]], h.kin[h.cj[cc]], f, mo);
+}
 
-/// contact_force_of, then, with `Out`, out_f[c] and out_m[c] written, and the force and moment
-/// added to the blocks' sums as `Scatter` says.
+/// contact_force_of for contact c between blocks i and j, then, with `Out`, out_f[c] and
+/// out_m[c] written, and the force and moment added to the blocks' sums as `Scatter` says.
 template <class Space, scatter Scatter = scatter::none, bool Out = true, class Law, class Hot,
           class T>
-FDEM_INLINE void contact_force(const Hot& h, const Law& law, T dt, int c) {
+FDEM_INLINE void contact_force(const Hot& h, const Law& law, T dt, int c, std::ptrdiff_t i,
+                               std::ptrdiff_t j) {
   constexpr int D = Space::dim, R = Space::rot;
-  T f[D], mo[R];
-  contact_force_of<Space>(h, law, dt, c, f, mo);
   const std::ptrdiff_t cc = c;
+  const auto& ki = h.kin[i];
+  const auto& kj = h.kin[j];
+  T f[D], mo[R];
+  contact_force_of<Space>(h, law, dt, c, ki, kj, f, mo);
   if constexpr (Out) {
     for (int d = 0; d < D; ++d)
       h.out_f[D * cc + d] = f[d];
     for (int r = 0; r < R; ++r)
       h.out_m[R * cc + r] = mo[r];
   }
-  scatter_forces<Space, Scatter>(h, c, h.kin[h.ci[cc]], h.kin[h.cj[cc]], h.p0 + D * cc, f, mo);
+  scatter_forces<Space, Scatter>(h, i, j, ki, kj, h.p0 + D * cc, f, mo);
+}
+template <class Space, scatter Scatter = scatter::none, bool Out = true, class Law, class Hot,
+          class T>
+FDEM_INLINE void contact_force(const Hot& h, const Law& law, T dt, int c) {
+  contact_force<Space, Scatter, Out>(h, law, dt, c, h.ci[c], h.cj[c]);
 }
 
 #if FDEM_HAVE_LANES
@@ -553,7 +581,7 @@ inline void contacts_sweep_lanes(simd_isa isa, const Hot& h, const Law& law, T d
           fk[d] = f[d * W + k];
         for (int r = 0; r < R; ++r)
           mk[r] = mo[r * W + k];
-        scatter_forces<Space, scatter::both>(hv, c, hv.kin[i], hv.kin[j],
+        scatter_forces<Space, scatter::both>(hv, i, j, hv.kin[i], hv.kin[j],
                                              hv.p0 + D * static_cast<std::ptrdiff_t>(c), fk, mk);
         ++k;
       } else {
@@ -604,9 +632,9 @@ inline void contacts_sweep(const Hot& h, const Law& law, T dt, int begin, int en
   const Law lw = law;
   for (int q = begin; q < end; ++q) {
     const int c = hv.active_contacts[q];
-    const int i = hv.ci[c], j = hv.cj[c];
+    const std::ptrdiff_t i = hv.ci[c], j = hv.cj[c];
     if ((i > j ? i : j) < limit)
-      contact_force<Space, scatter::both, Out>(hv, lw, dt, c);
+      contact_force<Space, scatter::both, Out>(hv, lw, dt, c, i, j);
     else
       scatter_to_earlier<Space>(hv, c);
   }
@@ -620,8 +648,8 @@ inline void contacts_reaching(const Hot& h, const Law& law, T dt, int begin, int
   const Law lw = law;
   for (int q = begin; q < end; ++q) {
     const int c = hv.active_contacts[q];
-    const int i = hv.ci[c], j = hv.cj[c];
-    if ((i > j ? i : j) >= limit) contact_force<Space, scatter::later>(hv, lw, dt, c);
+    const std::ptrdiff_t i = hv.ci[c], j = hv.cj[c];
+    if ((i > j ? i : j) >= limit) contact_force<Space, scatter::later>(hv, lw, dt, c, i, j);
   }
 }
 
