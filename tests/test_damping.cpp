@@ -117,3 +117,94 @@ TEST_CASE("kinetic damping settles the Sect. 4.1 slope like local damping", "[da
   CHECK(rk.max_displacement == Approx(rl.max_displacement).epsilon(0.05));
   CHECK(rk.max_displacement < 1e-3);
 }
+
+namespace {
+
+/// The tilted block of the slide cases: beta 35 deg on a cohesionless 30 deg bed, so the bed
+/// slips and the drive per unit mass is g (sin beta - cos beta tan phi) = 0.987 m/s^2.
+struct sliding_block {
+  double b = 1.0, h = 0.5, beta = deg(35), phi = 30;
+  double drive() const { return g * (std::sin(beta) - std::cos(beta) * std::tan(deg(phi))); }
+  model2 make() const { return block_on_base(b, h, joint(phi), beta); }
+};
+
+} // namespace
+
+TEST_CASE("viscous damping: a slide at its terminal speed fails as a sustained slide, long before "
+          "it has moved the failure distance, and only within the step budget",
+          "[damping][relax]") {
+  one_thread single;
+  const sliding_block s;
+  const double c = 200.0; // 1/s: terminal speed drive / c = 4.9 mm/s
+  fdem::relax_options opt;
+  opt.energy_window_steps = 500;
+  opt.max_steps = 400000;
+  SECTION("the slide is called failed after energy_windows windows of sustained pace") {
+    model2 m = s.make();
+    fdem::dynamic_relaxation<fdem::mohr_coulomb_law, fdem::viscous_damping> st;
+    st.damping.mass_coefficient = c;
+    const auto r = relax_checked(st, m, opt);
+    REQUIRE(r.verdict == verdict::failed);
+    CHECK_THAT(r.reason, Catch::Contains("sustained slide"));
+    // The sliding bed carries exactly N tan(phi), so the block's down-slope acceleration is
+    // drive - c v and the semi-implicit update's fixed point is v = drive / c exactly; the
+    // elastic start-up decays as exp(-c t / 2) and has died out long before (t c > 100):
+    // 1e-6 is round-off of the rotation's small coupling, nowhere near the transient.
+    const double t = static_cast<double>(r.steps) * r.dt;
+    REQUIRE(t * c > 100);
+    CHECK(m.velocity(1).norm() == Approx(s.drive() / c).epsilon(1e-6));
+    // The failure distance (10 % of the block's 0.5 m) would take 0.05 m / 4.9 mm/s = 10 s;
+    // the criterion needs one window to start and energy_windows windows of sustained pace
+    // (plus the check interval's rounding).
+    const double fail_dist = 0.1 * s.h;
+    CHECK(r.max_displacement < 0.5 * fail_dist);
+    CHECK(r.steps <= (opt.energy_windows + 2) * opt.energy_window_steps);
+    CHECK(static_cast<double>(r.steps) < 0.2 * fail_dist / (s.drive() / c) / r.dt);
+  }
+  SECTION("a budget too short to reach the failure distance leaves the stage undecided") {
+    // 3,000 steps at 4.9 mm/s cover under the 0.05 m: the projection to the budget says so,
+    // so the stage ends as the budget does, not as failed.
+    model2 m = s.make();
+    fdem::dynamic_relaxation<fdem::mohr_coulomb_law, fdem::viscous_damping> st;
+    st.damping.mass_coefficient = c;
+    opt.max_steps = 3000;
+    const auto r = relax_checked(st, m, opt);
+    CHECK(r.verdict == verdict::undecided);
+    CHECK(r.steps == opt.max_steps);
+    CHECK(r.max_displacement < 0.1 * s.h);
+  }
+  SECTION("a block held by friction is stable under the same damping") {
+    sliding_block held = s;
+    held.beta = deg(25); // below phi: the bed sticks
+    model2 m = held.make();
+    fdem::dynamic_relaxation<fdem::mohr_coulomb_law, fdem::viscous_damping> st;
+    st.damping.mass_coefficient = c;
+    CHECK(relax_checked(st, m, opt).verdict == verdict::stable);
+  }
+  SECTION("adaptive damping: the same slide, the same verdict") {
+    // The slide has no stiffness, so the estimate keeps the start-up's coefficient or less and
+    // the block may reach the failure distance first: either way, failed.
+    model2 m = s.make();
+    fdem::dynamic_relaxation<fdem::mohr_coulomb_law, fdem::adaptive_damping> st;
+    CHECK(relax_checked(st, m, opt).verdict == verdict::failed);
+  }
+  SECTION("local damping does not use it: its slide accelerates at 0.2 of the drive") {
+    model2 m = s.make();
+    local_stepper st;
+    const auto r = relax_checked(st, m, opt);
+    REQUIRE(r.verdict == verdict::failed);
+    CHECK_THAT(r.reason, !Catch::Contains("sustained slide"));
+  }
+}
+
+TEST_CASE("the slide projection: a creep slowing geometrically adds its series, a steady or "
+          "faster slide its last gain per window",
+          "[damping][relax]") {
+  using fdem::detail::projected_displacement;
+  CHECK(projected_displacement(1.0, 0.5, 1.0, 3) == Approx(1.0 + 0.25 + 0.125 + 0.0625));
+  CHECK(projected_displacement(1.0, 0.2, 0.2, 10) == Approx(3.0));
+  CHECK(projected_displacement(1.0, 0.4, 0.2, 10) == Approx(5.0));
+  CHECK(projected_displacement(1.0, -0.1, 0.2, 10) == 1.0); // moving back: nothing projected
+  CHECK(projected_displacement(1.0, 0.1, 0.0, 10) == 1.0);  // one gain: nothing to compare
+  CHECK(projected_displacement(1.0, 0.1, 0.2, 0) == 1.0);   // no budget left
+}

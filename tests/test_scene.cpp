@@ -719,10 +719,11 @@ TEST_CASE("A scene's adaptive damping: the policy with the scene's ratio, the sa
   auto adaptive_run = prepare_scene<plane_strain>(s);
   const auto adaptive = critical_depth(adaptive_run, st);
   // Critically damped relaxation of the lowest mode against Cundall's 0.8: the same stages and
-  // Ds, and every stable stage in fewer steps (here 340-480 against 760-1160). The failed
-  // stages are the other way round (73,540 steps against 5,000, docs/PERFORMANCE.md): a slide
-  // under viscous damping runs at a terminal speed, so relax()'s energy criterion (kinetic
-  // energy rising) does not fire and the failure distance ends the stage.
+  // Ds, and every stable stage in fewer steps (here 340-480 against 760-1160). A slide under
+  // viscous damping runs at a terminal speed, so the energy criterion (kinetic energy rising)
+  // cannot end a failed stage; relax()'s sustained-slide criterion does (measured 7,000 steps
+  // against local damping's 5,000). Before it, the failure distance ended those stages after
+  // 73,540 steps: 10 windows of 1,000 steps is the bound that tells the two apart.
   REQUIRE(local.found);
   REQUIRE(adaptive.found);
   CHECK(adaptive.depth == local.depth);
@@ -736,6 +737,10 @@ TEST_CASE("A scene's adaptive damping: the policy with the scene's ratio, the sa
     CHECK(a.relax.verdict == l.relax.verdict);
     if (l.relax.verdict == verdict::stable && l.relax.steps > 40) // 40: two checks, nothing to do
       CHECK(a.relax.steps < l.relax.steps);
+    if (l.relax.verdict == verdict::failed) {
+      CHECK_THAT(a.relax.reason, Catch::Contains("sustained slide"));
+      CHECK(a.relax.steps <= 10 * s.solver.relax.energy_window_steps);
+    }
   }
 
   // A ratio outside (0, 2] is refused by name.

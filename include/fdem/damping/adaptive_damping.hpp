@@ -21,6 +21,7 @@ namespace fdem {
 struct adaptive_damping {
   static constexpr bool kinetic = false;
   static constexpr bool adaptive = true;
+  static constexpr bool velocity_proportional = true; ///< viscous: a slide reaches a terminal speed
   static constexpr const char* name = "adaptive";
   double ratio = 1.0;             ///< fraction of critical damping of the estimated mode
   int refresh_steps = 10;         ///< steps summed into one estimate

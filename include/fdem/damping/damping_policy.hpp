@@ -6,6 +6,7 @@
 #include "fdem/detail/require.hpp"
 
 #include <cmath>
+#include <type_traits>
 
 namespace fdem {
 
@@ -22,6 +23,7 @@ struct no_damping {
 /// that any c >= 0 is stable. `mass_coefficient` c is in 1/s (c_m / m of Eq. 1).
 struct viscous_damping {
   static constexpr bool kinetic = false;
+  static constexpr bool velocity_proportional = true; ///< a slide reaches a terminal speed
   static constexpr const char* name = "viscous";
   double mass_coefficient = 0.0;
   void prepare(double dt) {
@@ -67,5 +69,15 @@ struct kinetic_damping {
   template <class T> T force(T f, T) const { return f; }
   template <class T> T velocity(T v, T dv) const { return v + dv; }
 };
+
+namespace detail {
+/// Whether a damping policy resists motion in proportion to its speed (D::velocity_proportional):
+/// a slide under it settles at a terminal speed instead of accelerating, so relax() cannot wait
+/// for the kinetic energy to rise (see relax_options::energy_windows).
+template <class D, class = void> struct is_velocity_proportional : std::false_type {};
+template <class D>
+struct is_velocity_proportional<D, std::void_t<decltype(D::velocity_proportional)>>
+    : std::bool_constant<D::velocity_proportional> {};
+} // namespace detail
 
 } // namespace fdem

@@ -13,6 +13,7 @@
 #include <limits>
 #include <sstream>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 namespace fdem {
@@ -47,7 +48,11 @@ struct relax_options {
   double time_step = 0.0;        ///< [s]; 0 = the stable step times `time_step_factor`
   double time_step_factor = 0.8; ///< f in dt = f 2 / omega_max
   /// Failure by energy: kinetic energy rising over this many consecutive windows while the
-  /// ratio stays above 1000 tolerance. 0 disables it.
+  /// ratio stays above 1000 tolerance. Under velocity-proportional damping (viscous, adaptive)
+  /// a slide settles at a terminal speed and its energy stops rising, so there the same count
+  /// of windows also ends a stage as a sustained slide: out of balance, and the displacement
+  /// gained window by window, extrapolated to the step budget, passes the failure distance
+  /// (see detail::projected_displacement). 0 disables both.
   int energy_windows = 4;
   long energy_window_steps = 2000; ///< steps per energy window
   double reference_force = 0.0;    ///< [N]; 0 = the mean weight of the free blocks
@@ -94,6 +99,26 @@ struct relax_result {
   std::vector<int> moving_blocks;
   std::vector<point_ref> slipping_points;
 };
+
+namespace detail {
+/// The largest block displacement a relaxation will have reached when `windows_left` more
+/// windows are done, from `now` and the gains of its last two windows. A gain ratio r < 1 is a
+/// creep slowing down geometrically (it adds gain (r + r^2 + ... + r^n)); r >= 1 a slide at
+/// least as fast as before, taken at its last gain per window (a lower bound if it
+/// accelerates). Without two gains to compare, nothing is extrapolated.
+inline double projected_displacement(double now, double gain, double last_gain, long windows_left) {
+  if (!(gain > 0) || !(last_gain > 0) || windows_left <= 0) return now;
+  const double r = gain / last_gain, n = static_cast<double>(windows_left);
+  if (r >= 1) return now + gain * n;
+  return now + gain * r * (1 - std::pow(r, n)) / (1 - r);
+}
+
+/// Whether the stepper's damping lets a slide settle at a terminal speed.
+template <class Stepper, class = void> struct slides_at_terminal_speed : std::false_type {};
+template <class Stepper>
+struct slides_at_terminal_speed<Stepper, std::void_t<typename Stepper::damping_type>>
+    : is_velocity_proportional<typename Stepper::damping_type> {};
+} // namespace detail
 
 /// The time step relax() will use: the requested one if it is within the stable limit
 /// (refused with the limit named otherwise), else f times the limit.
@@ -145,8 +170,8 @@ relax_result relax(Stepper& stepper, Model& m, const relax_options& opt = {},
   }
   const double kinetic_tol = opt.kinetic_tolerance > 0 ? opt.kinetic_tolerance : opt.tolerance;
   stepper.reset();
-  int below = 0, rises = 0;
-  double window_ke = -1.0;
+  int below = 0, rises = 0, slides = 0;
+  double window_ke = -1.0, window_displacement = 0.0, last_gain = 0.0;
   long next_window = opt.energy_window_steps;
   long steps = 0;
   while (steps < opt.max_steps) {
@@ -200,6 +225,23 @@ relax_result relax(Stepper& stepper, Model& m, const relax_options& opt = {},
         res.verdict = verdict::failed;
         res.reason = "kinetic energy kept rising while out of balance";
         break;
+      }
+      if constexpr (detail::slides_at_terminal_speed<Stepper>::value) {
+        const double gain = res.max_displacement - window_displacement;
+        const long windows_left = (opt.max_steps - steps) / opt.energy_window_steps;
+        const bool sliding =
+            out_of_balance && detail::projected_displacement(res.max_displacement, gain, last_gain,
+                                                             windows_left) > fail_dist;
+        slides = sliding ? slides + 1 : 0;
+        last_gain = gain;
+        window_displacement = res.max_displacement;
+        if (slides >= opt.energy_windows) {
+          res.verdict = verdict::failed;
+          res.reason = "a sustained slide: at its pace over the last windows a block passes the "
+                       "failure distance " +
+                       std::to_string(fail_dist) + " m within the step budget";
+          break;
+        }
       }
     }
   }
