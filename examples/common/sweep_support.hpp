@@ -28,8 +28,9 @@ namespace example {
 
 /// The example options plus the sweep's: `--parallel auto|across|inside`, `--fresh`,
 /// `--resolution R` and `--step S` (depth search [m]), `--spacing S` (block size [m]),
-/// `--shard K/N` (run shard K of N into its own CSV) and `--merge-shards N`. The DEM settings are
-/// those of every slope example (clipped cells, density scaling, the march).
+/// `--shard K/N` (run shard K of N into its own CSV), `--merge-shards N` and `--damping
+/// local|adaptive`. The DEM settings are those of every slope example (clipped cells, density
+/// scaling, the march).
 struct sweep_cli {
   options base;
   fdem::sweep::parallelism mode = fdem::sweep::parallelism::automatic;
@@ -47,7 +48,7 @@ struct sweep_cli {
        << " m; spacing " << dem.spacing << " m; clip " << dem.clip << "; density scaling "
        << dem.density_scaling << "; "
        << (dem.march ? "march back " + std::to_string(dem.march_back) : std::string("bisect"))
-       << extra_signature;
+       << (dem.adaptive_damping ? "; damping adaptive" : "") << extra_signature;
     return os.str();
   }
 };
@@ -70,6 +71,8 @@ inline sweep_cli parse_sweep_cli(int argc, char** argv, const std::string& name,
           ->check(positive("m"));
   app.add_option("--spacing", c.dem.spacing, "m, joint spacing of every set (default 2)")
       ->check(positive("m"));
+  std::string damping = "local";
+  app.add_option("--damping", damping, damping_help())->check(one_of({"local", "adaptive"}));
   std::string shard;
   app.add_option("--shard", shard,
                  "K/N: run shard K of N into DIR/" + name +
@@ -89,6 +92,7 @@ inline sweep_cli parse_sweep_cli(int argc, char** argv, const std::string& name,
   if (c.sharded && c.merge_shards > 0)
     throw std::invalid_argument(name + ": --shard and --merge-shards exclude each other");
   c.mode = fdem::sweep::parse_parallelism(mode);
+  c.dem.adaptive_damping = damping == "adaptive";
   if (c.base.quick) {
     if (!step->count()) c.dem.step = 8.0;
     if (!resolution->count()) c.dem.resolution = 2.0;
