@@ -10,15 +10,16 @@
 #                                          [--skip-build] [--no-examples] [--quick] [--out DIR]
 # --quick passes --quick to the examples (a smoke test of this script, not the issue's figures);
 # --summary-only reprints the table from DIR/runs.csv of an earlier run.
-# DIR (default /work/wt/perf-base, else build/time-to-answer-base) is a worktree of the baseline;
+# The new tree also runs Table 1 theta 65 and the run_main examples with --damping adaptive (the
+# knob: a second block of rows, each against the baseline's default).
+# DIR (default build/time-to-answer-base) is a worktree of the baseline;
 # it is created with `git worktree add --detach` when missing. Both trees are built with their
 # release preset (targets bench_contacts, table1, fig13 only).
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 new_tree=$(pwd)
 base_commit=57ec6e0
-base_tree=/work/wt/perf-base
-[ -d "$base_tree" ] || base_tree="$new_tree/build/time-to-answer-base"
+base_tree="$new_tree/build/time-to-answer-base"
 repeats=3
 example_repeats=1
 build=1
@@ -105,6 +106,10 @@ for r in $(seq "$repeats"); do
       record $tree "theta65_${th}t" "$r" "$(timed "$dir/build/release/examples/table1" --theta 65 --threads $th --out "$res")" s
       record $tree "theta65_${th}t_ds" "$r" "$(awk -F, 'NR==2 {print $2}' "$res/table1.csv")" m
     done
+    # The knob: this tree with adaptive damping (the baseline has no such option).
+    res="$out/new-theta65-$th-adaptive"
+    record new "theta65_${th}t_adaptive" "$r" "$(timed "$new_tree/build/release/examples/table1" --theta 65 --threads $th --damping adaptive --out "$res")" s
+    record new "theta65_${th}t_adaptive_ds" "$r" "$(awk -F, 'NR==2 {print $2}' "$res/table1.csv")" m
   done
 done
 
@@ -121,6 +126,13 @@ if [ "$examples" = 1 ]; then
       done
       record $tree run_main_examples "$r" "$total" s
     done
+    total=0
+    for ex in table1 fig13; do
+      t=$(timed "$new_tree/build/release/examples/$ex" ${quick[@]+"${quick[@]}"} --damping adaptive --out "$out/new-$ex-adaptive")
+      record new "${ex}_adaptive" "$r" "$t" s
+      total=$(python3 -c "print($total + $t)")
+    done
+    record new run_main_examples_adaptive "$r" "$total" s
   done
   for ex in table1 fig13; do
     if ! diff -q "$out/base-$ex/$ex.csv" "$out/new-$ex/$ex.csv" >/dev/null; then
@@ -139,9 +151,9 @@ med() { awk -F, -v t="$1" -v w="$2" '$1==t && $2==w {print $4}' "$log" | median;
   echo "time to answer: this tree ($(git rev-parse --short HEAD)$(git diff --quiet || echo '+changes')) against $base_commit;"
   echo "medians of up to $(awk -F, 'NR>1 && $2 ~ /^(step|theta)/ {if ($3>m) m=$3} END {print m+0}' "$log") repeats (examples $(awk -F, 'NR>1 && $2=="table1" {if ($3>m) m=$3} END {print m+0}' "$log")${quick[0]:+, examples with --quick}); load average during the runs: $(awk -F, 'NR>1 {print $6}' "$log" | sort -g | sed -n '1p;$p' | paste -sd- -)"
   printf '%-34s %12s %12s %9s %s\n' figure base new new/base better
-  row() { # what label unit better(higher|lower)
+  row() { # what label unit better(higher|lower) [the new tree's what, default the same]
     local b n
-    b=$(med base "$1"); n=$(med new "$1")
+    b=$(med base "$1"); n=$(med new "${5:-$1}")
     [ -n "$b" ] && [ -n "$n" ] || return 0
     printf '%-34s %12.4g %12.4g %9.3f %s\n' "$2 [$3]" "$b" "$n" "$(python3 -c "print($n / $b)")" "$4"
   }
@@ -155,6 +167,13 @@ med() { awk -F, -v t="$1" -v w="$2" '$1==t && $2==w {print $4}' "$log" | median;
   row table1 "table1 (run_main)" s lower
   row fig13 "fig13 (run_main)" s lower
   row run_main_examples "run_main.sh examples" s lower
+  echo "with the knob --damping adaptive in this tree (the baseline's default beside it):"
+  row theta65_2t "Table 1 theta 65, 2 threads" s lower theta65_2t_adaptive
+  row theta65_2t_ds "  its Ds" m same theta65_2t_adaptive_ds
+  row theta65_1t "Table 1 theta 65, 1 thread" s lower theta65_1t_adaptive
+  row table1 "table1 (run_main)" s lower table1_adaptive
+  row fig13 "fig13 (run_main)" s lower fig13_adaptive
+  row run_main_examples "run_main.sh examples" s lower run_main_examples_adaptive
   for tree in base new; do
     s1=$(med $tree theta65_1t); s2=$(med $tree theta65_2t)
     [ -n "$s1" ] && [ -n "$s2" ] || continue

@@ -161,17 +161,42 @@ TEST_CASE("viscous damping: a slide at its terminal speed fails as a sustained s
     CHECK(r.steps <= (opt.energy_windows + 2) * opt.energy_window_steps);
     CHECK(static_cast<double>(r.steps) < 0.2 * fail_dist / (s.drive() / c) / r.dt);
   }
-  SECTION("a budget too short to reach the failure distance leaves the stage undecided") {
-    // 3,000 steps at 4.9 mm/s cover under the 0.05 m: the projection to the budget says so,
-    // so the stage ends as the budget does, not as failed.
+  SECTION("a slide the budget cannot carry to the failure distance is undecided, as the budget "
+          "would have it, and said so early") {
+    // 3,000 steps at 4.9 mm/s cover under the 0.05 m, and a steady pace never comes to rest:
+    // the budget's verdict is undecided, so the criteria say so once the pace is known.
+    opt.max_steps = 3000;
+    auto run = [&](int energy_windows) {
+      model2 m = s.make();
+      fdem::dynamic_relaxation<fdem::mohr_coulomb_law, fdem::viscous_damping> st;
+      st.damping.mass_coefficient = c;
+      fdem::relax_options o = opt;
+      o.energy_windows = energy_windows;
+      return relax_checked(st, m, o);
+    };
+    const auto budget = run(0); // no window criterion: the budget decides
+    CHECK(budget.verdict == verdict::undecided);
+    CHECK(budget.steps == opt.max_steps);
+    CHECK(budget.max_displacement < 0.1 * s.h);
+    const auto r = run(opt.energy_windows);
+    CHECK(r.verdict == verdict::undecided);
+    CHECK_THAT(r.reason, Catch::Contains("steady creep"));
+    CHECK(r.steps < opt.max_steps);
+  }
+  SECTION("a creep far too slow for a long budget ends undecided after a few windows") {
+    // c = 20,000/s: 0.049 mm/s, so the 400,000-step budget (a few hundred seconds) covers a
+    // fraction of the 0.05 m; the stage ends as soon as the steady pace is established.
     model2 m = s.make();
     fdem::dynamic_relaxation<fdem::mohr_coulomb_law, fdem::viscous_damping> st;
-    st.damping.mass_coefficient = c;
-    opt.max_steps = 3000;
+    st.damping.mass_coefficient = 100 * c;
     const auto r = relax_checked(st, m, opt);
-    CHECK(r.verdict == verdict::undecided);
-    CHECK(r.steps == opt.max_steps);
-    CHECK(r.max_displacement < 0.1 * s.h);
+    REQUIRE(r.verdict == verdict::undecided);
+    CHECK_THAT(r.reason, Catch::Contains("steady creep"));
+    CHECK(static_cast<double>(r.max_displacement) +
+              s.drive() / (100 * c) * static_cast<double>(opt.max_steps - r.steps) * r.dt <
+          0.1 * s.h);
+    CHECK(r.steps <= (opt.energy_windows + 2) * opt.energy_window_steps);
+    CHECK(m.velocity(1).norm() == Approx(s.drive() / (100 * c)).epsilon(1e-6));
   }
   SECTION("a block held by friction is stable under the same damping") {
     sliding_block held = s;
@@ -198,7 +223,8 @@ TEST_CASE("viscous damping: a slide at its terminal speed fails as a sustained s
 }
 
 TEST_CASE("the slide projection: a creep slowing geometrically adds its series, a steady or "
-          "faster slide its last gain per window",
+          "faster slide its last gain per window; a pace falling by r rests after log(excess) / "
+          "-log(r) windows",
           "[damping][relax]") {
   using fdem::detail::projected_displacement;
   CHECK(projected_displacement(1.0, 0.5, 1.0, 3) == Approx(1.0 + 0.25 + 0.125 + 0.0625));
@@ -207,4 +233,8 @@ TEST_CASE("the slide projection: a creep slowing geometrically adds its series, 
   CHECK(projected_displacement(1.0, -0.1, 0.2, 10) == 1.0); // moving back: nothing projected
   CHECK(projected_displacement(1.0, 0.1, 0.0, 10) == 1.0);  // one gain: nothing to compare
   CHECK(projected_displacement(1.0, 0.1, 0.2, 0) == 1.0);   // no budget left
+  using fdem::detail::windows_to_rest;
+  CHECK(windows_to_rest(1024.0, 0.5, 1.0) == Approx(10.0)); // halving the pace each window
+  CHECK(std::isinf(windows_to_rest(1024.0, 0.2, 0.2)));     // a steady pace never rests
+  CHECK(windows_to_rest(0.5, 0.1, 0.2) == 0.0);             // already below the tolerance
 }

@@ -52,7 +52,9 @@ struct relax_options {
   /// a slide settles at a terminal speed and its energy stops rising, so there the same count
   /// of windows also ends a stage as a sustained slide: out of balance, and the displacement
   /// gained window by window, extrapolated to the step budget, passes the failure distance
-  /// (see detail::projected_displacement). 0 disables both.
+  /// (see detail::projected_displacement). There too, a creep that at its pace neither passes
+  /// the failure distance nor comes to rest within the budget ends the stage undecided, as the
+  /// budget would (see detail::windows_to_rest). 0 disables all three.
   int energy_windows = 4;
   long energy_window_steps = 2000; ///< steps per energy window
   double reference_force = 0.0;    ///< [N]; 0 = the mean weight of the free blocks
@@ -113,6 +115,18 @@ inline double projected_displacement(double now, double gain, double last_gain, 
   return now + gain * r * (1 - std::pow(r, n)) / (1 - r);
 }
 
+/// The windows a creep needs to come to rest, i.e. to bring its ratios down by `excess` (the
+/// largest of ratio / tolerance), if its pace keeps falling by the ratio of its last two
+/// window gains (the speed, and with it the kinetic ratio, goes as the gain per window);
+/// infinite for a pace that does not fall, 0 when already at rest.
+inline double windows_to_rest(double excess, double gain, double last_gain) {
+  if (!(excess > 1)) return 0.0;
+  if (!(gain > 0) || !(last_gain > 0)) return 0.0; // no pace to extrapolate
+  const double r = gain / last_gain;
+  if (r >= 1) return std::numeric_limits<double>::infinity();
+  return std::log(excess) / -std::log(r);
+}
+
 /// Whether the stepper's damping lets a slide settle at a terminal speed.
 template <class Stepper, class = void> struct slides_at_terminal_speed : std::false_type {};
 template <class Stepper>
@@ -170,7 +184,7 @@ relax_result relax(Stepper& stepper, Model& m, const relax_options& opt = {},
   }
   const double kinetic_tol = opt.kinetic_tolerance > 0 ? opt.kinetic_tolerance : opt.tolerance;
   stepper.reset();
-  int below = 0, rises = 0, slides = 0;
+  int below = 0, rises = 0, slides = 0, creeps = 0;
   double window_ke = -1.0, window_displacement = 0.0, last_gain = 0.0;
   long next_window = opt.energy_window_steps;
   long steps = 0;
@@ -232,7 +246,14 @@ relax_result relax(Stepper& stepper, Model& m, const relax_options& opt = {},
         const bool sliding =
             out_of_balance && detail::projected_displacement(res.max_displacement, gain, last_gain,
                                                              windows_left) > fail_dist;
+        // A creep too slow to pass the failure distance and too steady to come to rest within
+        // the budget: the budget's verdict, undecided, is already known.
+        const double excess = std::max(res.ratio / opt.tolerance, res.kinetic_ratio / kinetic_tol);
+        const bool creeping =
+            out_of_balance && !sliding &&
+            detail::windows_to_rest(excess, gain, last_gain) > static_cast<double>(windows_left);
         slides = sliding ? slides + 1 : 0;
+        creeps = creeping ? creeps + 1 : 0;
         last_gain = gain;
         window_displacement = res.max_displacement;
         if (slides >= opt.energy_windows) {
@@ -242,10 +263,16 @@ relax_result relax(Stepper& stepper, Model& m, const relax_options& opt = {},
                        std::to_string(fail_dist) + " m within the step budget";
           break;
         }
+        if (creeps >= opt.energy_windows) {
+          res.reason = "a steady creep: at its pace over the last windows the step budget ends "
+                       "before it comes to rest or a block passes the failure distance " +
+                       std::to_string(fail_dist) + " m (undecided, as the budget would be)";
+          break;
+        }
       }
     }
   }
-  if (res.verdict == verdict::undecided) res.reason = "step budget spent";
+  if (res.verdict == verdict::undecided && res.reason.empty()) res.reason = "step budget spent";
   for (int b : m.free_blocks())
     if (m.stage_displacement(b).norm() > opt.moving_fraction * fail_dist)
       res.moving_blocks.push_back(b);
