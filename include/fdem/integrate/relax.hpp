@@ -13,6 +13,7 @@
 #include <limits>
 #include <sstream>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 namespace fdem {
@@ -47,7 +48,13 @@ struct relax_options {
   double time_step = 0.0;        ///< [s]; 0 = the stable step times `time_step_factor`
   double time_step_factor = 0.8; ///< f in dt = f 2 / omega_max
   /// Failure by energy: kinetic energy rising over this many consecutive windows while the
-  /// ratio stays above 1000 tolerance. 0 disables it.
+  /// ratio stays above 1000 tolerance. Under velocity-proportional damping (viscous, adaptive)
+  /// a slide settles at a terminal speed and its energy stops rising, so there the same count
+  /// of windows also ends a stage as a sustained slide: out of balance, and the displacement
+  /// gained window by window, extrapolated to the step budget, passes the failure distance
+  /// (see detail::projected_displacement). There too, a creep that at its pace neither passes
+  /// the failure distance nor comes to rest within the budget ends the stage undecided, as the
+  /// budget would (see detail::windows_to_rest). 0 disables all three.
   int energy_windows = 4;
   long energy_window_steps = 2000; ///< steps per energy window
   double reference_force = 0.0;    ///< [N]; 0 = the mean weight of the free blocks
@@ -94,6 +101,38 @@ struct relax_result {
   std::vector<int> moving_blocks;
   std::vector<point_ref> slipping_points;
 };
+
+namespace detail {
+/// The largest block displacement a relaxation will have reached when `windows_left` more
+/// windows are done, from `now` and the gains of its last two windows. A gain ratio r < 1 is a
+/// creep slowing down geometrically (it adds gain (r + r^2 + ... + r^n)); r >= 1 a slide at
+/// least as fast as before, taken at its last gain per window (a lower bound if it
+/// accelerates). Without two gains to compare, nothing is extrapolated.
+inline double projected_displacement(double now, double gain, double last_gain, long windows_left) {
+  if (!(gain > 0) || !(last_gain > 0) || windows_left <= 0) return now;
+  const double r = gain / last_gain, n = static_cast<double>(windows_left);
+  if (r >= 1) return now + gain * n;
+  return now + gain * r * (1 - std::pow(r, n)) / (1 - r);
+}
+
+/// The windows a creep needs to come to rest, i.e. to bring its ratios down by `excess` (the
+/// largest of ratio / tolerance), if its pace keeps falling by the ratio of its last two
+/// window gains (the speed, and with it the kinetic ratio, goes as the gain per window);
+/// infinite for a pace that does not fall, 0 when already at rest.
+inline double windows_to_rest(double excess, double gain, double last_gain) {
+  if (!(excess > 1)) return 0.0;
+  if (!(gain > 0) || !(last_gain > 0)) return 0.0; // no pace to extrapolate
+  const double r = gain / last_gain;
+  if (r >= 1) return std::numeric_limits<double>::infinity();
+  return std::log(excess) / -std::log(r);
+}
+
+/// Whether the stepper's damping lets a slide settle at a terminal speed.
+template <class Stepper, class = void> struct slides_at_terminal_speed : std::false_type {};
+template <class Stepper>
+struct slides_at_terminal_speed<Stepper, std::void_t<typename Stepper::damping_type>>
+    : is_velocity_proportional<typename Stepper::damping_type> {};
+} // namespace detail
 
 /// The time step relax() will use: the requested one if it is within the stable limit
 /// (refused with the limit named otherwise), else f times the limit.
@@ -145,8 +184,8 @@ relax_result relax(Stepper& stepper, Model& m, const relax_options& opt = {},
   }
   const double kinetic_tol = opt.kinetic_tolerance > 0 ? opt.kinetic_tolerance : opt.tolerance;
   stepper.reset();
-  int below = 0, rises = 0;
-  double window_ke = -1.0;
+  int below = 0, rises = 0, slides = 0, creeps = 0;
+  double window_ke = -1.0, window_displacement = 0.0, last_gain = 0.0;
   long next_window = opt.energy_window_steps;
   long steps = 0;
   while (steps < opt.max_steps) {
@@ -201,9 +240,39 @@ relax_result relax(Stepper& stepper, Model& m, const relax_options& opt = {},
         res.reason = "kinetic energy kept rising while out of balance";
         break;
       }
+      if constexpr (detail::slides_at_terminal_speed<Stepper>::value) {
+        const double gain = res.max_displacement - window_displacement;
+        const long windows_left = (opt.max_steps - steps) / opt.energy_window_steps;
+        const bool sliding =
+            out_of_balance && detail::projected_displacement(res.max_displacement, gain, last_gain,
+                                                             windows_left) > fail_dist;
+        // A creep too slow to pass the failure distance and too steady to come to rest within
+        // the budget: the budget's verdict, undecided, is already known.
+        const double excess = std::max(res.ratio / opt.tolerance, res.kinetic_ratio / kinetic_tol);
+        const bool creeping =
+            out_of_balance && !sliding &&
+            detail::windows_to_rest(excess, gain, last_gain) > static_cast<double>(windows_left);
+        slides = sliding ? slides + 1 : 0;
+        creeps = creeping ? creeps + 1 : 0;
+        last_gain = gain;
+        window_displacement = res.max_displacement;
+        if (slides >= opt.energy_windows) {
+          res.verdict = verdict::failed;
+          res.reason = "a sustained slide: at its pace over the last windows a block passes the "
+                       "failure distance " +
+                       std::to_string(fail_dist) + " m within the step budget";
+          break;
+        }
+        if (creeps >= opt.energy_windows) {
+          res.reason = "a steady creep: at its pace over the last windows the step budget ends "
+                       "before it comes to rest or a block passes the failure distance " +
+                       std::to_string(fail_dist) + " m (undecided, as the budget would be)";
+          break;
+        }
+      }
     }
   }
-  if (res.verdict == verdict::undecided) res.reason = "step budget spent";
+  if (res.verdict == verdict::undecided && res.reason.empty()) res.reason = "step budget spent";
   for (int b : m.free_blocks())
     if (m.stage_displacement(b).norm() > opt.moving_fraction * fail_dist)
       res.moving_blocks.push_back(b);
