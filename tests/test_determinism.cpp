@@ -110,6 +110,19 @@ template <class Snapshot> void check_moved_and_slipped(const Snapshot& s, bool c
   if (can_fail) CHECK(inelastic > 0);
 }
 
+// Both ways out of the kernel's fast path happened: some points are broken (under keep_cohesion
+// only the tension cut-off breaks one, Eq. 4) and some slip at the end, so the special-point test
+// of the scalar kernel and of the lanes, and the per-point law after them, all ran.
+template <class Snapshot> void check_broken_and_slipping(const Snapshot& s) {
+  std::size_t broken = 0, slipping = 0;
+  for (auto f : s.flags) {
+    broken += (f & fdem::point_broken) != 0 ? 1 : 0;
+    slipping += (f & fdem::point_slipping) != 0 ? 1 : 0;
+  }
+  CHECK(broken > 0);
+  CHECK(slipping > 0);
+}
+
 // Bitwise: == on doubles, element by element (a vector == compares every element with ==).
 template <class Snapshot> void check_same(const Snapshot& a, const Snapshot& b) {
   CHECK(a.u == b.u);
@@ -135,6 +148,7 @@ template <class Space, class Damping> void check_bitwise(long n) {
 template <class Space, class Law, class T> void check_isas(long n) {
   const auto scalar = run<Space, fdem::local_damping, Law, T>(1, n, fdem::simd_isa::scalar);
   check_moved_and_slipped(scalar, Law::strength_type::can_fail);
+  if constexpr (Law::strength_type::can_fail) check_broken_and_slipping(scalar);
   int compared = 0;
   for (auto isa : {fdem::simd_isa::avx2, fdem::simd_isa::avx512}) {
     if (!fdem::simd_isa_available(isa)) continue;
