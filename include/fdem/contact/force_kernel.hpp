@@ -53,20 +53,6 @@ template <class X> FDEM_INLINE void clamp_non_negative(X& x) {
     lanes_clamp_non_negative(x);
 }
 
-/// out = a > b (greater) or a >= b: 0/1 for scalars, 0/-1 per lane for lane groups.
-template <class M, class X> FDEM_INLINE void greater(M& out, const X& a, const X& b) {
-  if constexpr (std::is_arithmetic_v<X>)
-    out = static_cast<int>(a > b);
-  else
-    lanes_greater(out, a, b);
-}
-template <class M, class X> FDEM_INLINE void greater_equal(M& out, const X& a, const X& b) {
-  if constexpr (std::is_arithmetic_v<X>)
-    out = static_cast<int>(a >= b);
-  else
-    lanes_greater_equal(out, a, b);
-}
-
 /// The stock laws' fast path at a contact's P points, for one contact (X = T) or a lane group
 /// of contacts (X a vector of T): normal forces fn, trial shear forces s from the stored ones
 /// `fs0` and the shear velocities, and `special` (nonzero where a point is broken, torn off
@@ -99,10 +85,10 @@ FDEM_INLINE void trial_points(const Mat& mat, const X* area, const X (&dun)[P],
                    static_cast<int>(tension > tensile) |
                    (static_cast<int>(mag2 > zero) & static_cast<int>(mag2 >= limit));
       } else {
-        M torn, loaded, at_limit;
-        greater(torn, tension, tensile);
-        greater(loaded, mag2, zero);
-        greater_equal(at_limit, mag2, limit);
+        M torn, loaded, at_limit; // 0/-1 per lane
+        lanes_greater(torn, tension, tensile);
+        lanes_greater(loaded, mag2, zero);
+        lanes_greater_equal(at_limit, mag2, limit);
         special |= (flags[k] & static_cast<int>(point_broken)) | torn | (loaded & at_limit);
       }
     }
