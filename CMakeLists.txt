@@ -75,6 +75,9 @@ target_include_directories(fdem INTERFACE
 # Eigen3::Eigen is an imported target, so CMake passes its include dir with -isystem and Eigen's
 # own warnings cannot break -Werror builds.
 target_link_libraries(fdem INTERFACE Eigen3::Eigen)
+# std::thread (fdem/parallel/run_across.hpp: independent jobs on threads of their own).
+find_package(Threads REQUIRED)
+target_link_libraries(fdem INTERFACE Threads::Threads)
 if(FDEM_HAS_OPENMP)
   target_link_libraries(fdem INTERFACE OpenMP::OpenMP_CXX)
   target_compile_definitions(fdem INTERFACE FDEM_HAS_OPENMP=1)

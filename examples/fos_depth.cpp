@@ -15,6 +15,7 @@
 #include <iostream>
 #include <map>
 #include <memory>
+#include <mutex>
 #include <numeric>
 #include <sstream>
 
@@ -249,6 +250,7 @@ int main(int argc, char** argv) try {
   // A row's F on the toe-anchored lattice: NaN when not run or when an earlier stage failed.
   auto toe_fos = [](const point& p) { return p.toe.run ? p.toe.r.fos : NAN; };
   std::vector<char> done(pts.size(), 0);
+  std::mutex csv_lock; // jobs run on threads of their own (run_jobs): one writer at a time
   auto write_csv = [&]() {
     example::csv out(std::string("theta_deg,sets,depth_m,fos_dem,fos_lem") +
                      (toe ? ",fos_dem_toe" : ""));
@@ -287,10 +289,8 @@ int main(int argc, char** argv) try {
          << " m: F " << example::fixed(p.r.fos, 3) << " (" << p.r.trials << " trials, "
          << example::fixed(p.wall, 1) << " s)\n";
     example::say(line.str());
-#ifdef _OPENMP
-#pragma omp critical(fos_depth_csv)
-#endif
     {
+      const std::lock_guard<std::mutex> g(csv_lock);
       done[q] = 1;
       write_csv();
     }
@@ -337,10 +337,10 @@ int main(int argc, char** argv) try {
       line << "the " << p.toe.failed_depth << " m stage failed before it (";
     line << example::fixed(p.toe.wall, 1) << " s)\n";
     example::say(line.str());
-#ifdef _OPENMP
-#pragma omp critical(fos_depth_csv)
-#endif
-    write_csv();
+    {
+      const std::lock_guard<std::mutex> g(csv_lock);
+      write_csv();
+    }
   });
 
   std::vector<std::string> head{"theta [deg]", "sets",    "D [m]",   "stage at full strength",

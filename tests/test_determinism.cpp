@@ -9,8 +9,10 @@
 
 #include <catch2/catch.hpp>
 
+#include <atomic>
 #include <cmath>
 #include <cstdlib>
+#include <tuple>
 #include <vector>
 
 using namespace core_scenes;
@@ -255,6 +257,52 @@ TEST_CASE("1 and 2 threads: the same relax() result", "[determinism]") {
   CHECK(r1.slipping_points.size() == r2.slipping_points.size());
   CHECK(s1.u == s2.u);
   CHECK(s1.flags == s2.flags);
+}
+
+TEST_CASE("a thread budget raised between do_steps calls: bitwise the 1-thread steps",
+          "[determinism]") {
+  // What run_across does to the job still running when a thread runs out of jobs: the stepper
+  // reads this thread's budget at each do_steps call. 150 steps on 1 thread, then 150 on 2 (and
+  // adaptive damping, whose window straddles the switch) against 300 on 1 thread.
+  auto grown = [](auto damping) {
+    using D = decltype(damping);
+    auto m = jointed_slope<fdem::plane_strain>();
+    const int saved = fdem::parallel::max_threads();
+    fdem::parallel::set_threads(1);
+    std::atomic<int> budget{1};
+    fdem::parallel::this_thread_budget() = &budget;
+    fdem::dynamic_relaxation<fdem::mohr_coulomb_law, D> st;
+    const double dt = m.stable_time_step(0.8);
+    int team = 0;
+    auto see_team = [&](const auto&, long) { team = fdem::parallel::team_size(); };
+    st.do_steps(m, dt, 150, see_team);
+    const int before = team;
+    budget.store(2);
+    st.do_steps(m, dt, 150, see_team);
+    fdem::parallel::this_thread_budget() = nullptr;
+    fdem::parallel::set_threads(saved);
+    return std::make_tuple(before, team, take(m));
+  };
+  SECTION("local damping") {
+    const auto [before, after, s] = grown(fdem::local_damping{});
+    CHECK(before == 1);
+    CHECK(after == 2); // the raised budget was used (the model has >= 256 active contacts)
+    const auto one = run<fdem::plane_strain, fdem::local_damping>(1, 300);
+    CHECK(s.u == one.u);
+    CHECK(s.v == one.v);
+    CHECK(s.th == one.th);
+    CHECK(s.fs == one.fs);
+    CHECK(s.flags == one.flags);
+  }
+  SECTION("adaptive damping") {
+    const auto [before, after, s] = grown(fdem::adaptive_damping{});
+    CHECK(before == 1);
+    CHECK(after == 2);
+    const auto one = run<fdem::plane_strain, fdem::adaptive_damping>(1, 300);
+    CHECK(s.u == one.u);
+    CHECK(s.v == one.v);
+    CHECK(s.fs == one.fs);
+  }
 }
 #endif
 

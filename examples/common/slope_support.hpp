@@ -10,6 +10,7 @@
 #include "fdem/excavation/staged.hpp"
 #include "fdem/integrate/density_scaling.hpp"
 #include "fdem/lem/polygon_wedge.hpp"
+#include "fdem/parallel/run_across.hpp"
 #include "fdem/scene/presets.hpp"
 #include "fdem/sweep/sweep.hpp"
 
@@ -17,6 +18,7 @@
 #include <cmath>
 #include <functional>
 #include <iostream>
+#include <mutex>
 #include <numeric>
 #include <sstream>
 #include <string>
@@ -247,18 +249,19 @@ inline const char* damping_help() {
 
 inline const char* parallel_help() {
   return "auto|across|inside: the critical depths in parallel, each model stepping on one "
-         "thread, or one after the other with every thread inside each (default auto: across "
-         "with at least as many depths as threads and none more than a thread's share of the "
-         "work; the depths do not depend on it)";
+         "thread until the threads run out of depths, then on the threads set free, or one "
+         "after the other with every thread inside each (default auto: across with at least as "
+         "many depths as threads; the depths do not depend on it)";
 }
 
 /// Runs `job(i)` for every i in [0, n), the largest `cost[i]` first: across the threads, each
-/// job's model stepping on one thread, or one after the other with every thread inside each job,
-/// as `mode_text` says (auto|across|inside: fdem::sweep::choose_parallelism, and inside when one
-/// job costs more than a thread's share of the sum of `cost`). On 2 cores two
-/// serial models run at full speed each, where one model's steps on two threads pay two
-/// barriers a step (1.5x, not 2x, on a 2525-block slope; far worse when the other core is busy);
-/// the stepper's results do not depend on the thread count. A job that throws does not stop the
+/// job's model stepping on one thread until no job is left to start, when the threads set free
+/// go to the jobs still running (fdem::parallel::run_across), or one after the other with every
+/// thread inside each job, as `mode_text` says (auto|across|inside:
+/// fdem::sweep::choose_parallelism). On 2 cores two serial models run at full speed each, where
+/// one model's steps on two threads pay two barriers a step (1.6x, not 2x, on a 2525-block
+/// slope); so across, and the last, largest job on both cores once the others are done. The
+/// stepper's results do not depend on the thread count. A job that throws does not stop the
 /// others; the first failure in index order is rethrown once all have run. Returns the mode used.
 template <class Job>
 fdem::sweep::parallelism run_jobs(std::size_t n, const std::vector<double>& cost,
@@ -266,18 +269,8 @@ fdem::sweep::parallelism run_jobs(std::size_t n, const std::vector<double>& cost
   fdem::detail::require(cost.size() == n, "run_jobs cost entries", cost.size(),
                         "must be one per job");
   const int threads = fdem::parallel::max_threads();
-  const auto requested = fdem::sweep::parse_parallelism(mode_text);
-  auto mode = fdem::sweep::choose_parallelism(requested, n, threads);
-  // Automatic: not across when one job is more than a thread's share of the whole, since it
-  // would then run alone on one thread at the end (Fig. 13: theta 50 deg is 70 % of the work;
-  // across 108 s, inside 86 s on 2 cores).
-  double total = 0, largest = 0;
-  for (const double c : cost) {
-    total += c;
-    largest = std::max(largest, c);
-  }
-  if (requested == fdem::sweep::parallelism::automatic && largest > total / threads)
-    mode = fdem::sweep::parallelism::inside_points;
+  const auto mode =
+      fdem::sweep::choose_parallelism(fdem::sweep::parse_parallelism(mode_text), n, threads);
   std::vector<std::size_t> order(n);
   std::iota(order.begin(), order.end(), std::size_t{0});
   std::stable_sort(order.begin(), order.end(),
@@ -290,19 +283,11 @@ fdem::sweep::parallelism run_jobs(std::size_t n, const std::vector<double>& cost
       errors[i] = e.what();
     }
   };
-  if (mode == fdem::sweep::parallelism::across_points) {
-    const long count = static_cast<long>(n);
-#ifdef _OPENMP // serial builds: a plain loop (and -Wunknown-pragmas stays quiet)
-#pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
-#endif
-    for (long q = 0; q < count; ++q) {
-      fdem::parallel::set_threads(1); // this thread's model steps serially (no nested team)
-      run_one(order[static_cast<std::size_t>(q)]);
-    }
-  } else {
+  if (mode == fdem::sweep::parallelism::across_points)
+    fdem::parallel::run_across(n, threads, [&](std::size_t q) { run_one(order[q]); });
+  else
     for (const std::size_t i : order)
       run_one(i);
-  }
   for (std::size_t i = 0; i < n; ++i)
     if (!errors[i].empty()) throw std::runtime_error(errors[i]);
   return mode;
@@ -310,9 +295,8 @@ fdem::sweep::parallelism run_jobs(std::size_t n, const std::vector<double>& cost
 
 /// Writes `text` to std::cout at once (whole lines from parallel jobs).
 inline void say(const std::string& text) {
-#ifdef _OPENMP
-#pragma omp critical(example_say)
-#endif
+  static std::mutex lock;
+  const std::lock_guard<std::mutex> g(lock);
   std::cout << text << std::flush;
 }
 

@@ -29,6 +29,7 @@
 #include "fdem/lem/polygon_wedge.hpp"
 #include "fdem/model/model.hpp"
 #include "fdem/parallel/openmp.hpp"
+#include "fdem/parallel/run_across.hpp"
 #include "fdem/rockmass/domain.hpp"
 #include "fdem/rockmass/generate.hpp"
 #include "fdem/rockmass/joint_set.hpp"

@@ -85,7 +85,11 @@ public:
     const int window0 = window_;
     const bool fresh0 = fresh_;
     const T tdt = static_cast<T>(dt);
-    FDEM_OMP(parallel if (h.n_active_contacts >= min_parallel_contacts)) {
+    // The team: this thread's budget (a job runner may raise it between calls) or the OpenMP
+    // setting. No result depends on it.
+    const int team = parallel::region_threads();
+    (void)team; // serial builds have no region
+    FDEM_OMP(parallel if (h.n_active_contacts >= min_parallel_contacts) num_threads(team)) {
       // This thread's share of the sweep: blocks [blo, bhi), the free ones [f0, f1) of the free
       // list; blocks [zone, bhi) have contacts with the next share's blocks.
       const share sh = sweep_share(h);

@@ -2,6 +2,9 @@
 // range, so that loops are written once and run serially when OpenMP is absent.
 #pragma once
 
+#include <algorithm>
+#include <atomic>
+
 #ifdef _OPENMP
 #include <omp.h>
 #endif
@@ -33,6 +36,22 @@ inline void set_threads(int n) {
 #else
   (void)n;
 #endif
+}
+
+/// The thread budget of this thread: the thread count its stepper regions may use, which a job
+/// runner (run_across) raises while a job runs, as its other threads run out of jobs. nullptr
+/// (the default): no budget, the OpenMP setting applies.
+inline const std::atomic<int>*& this_thread_budget() {
+  static thread_local const std::atomic<int>* budget = nullptr;
+  return budget;
+}
+
+/// Threads for the stepper's next parallel region on this thread: its budget if it has one,
+/// else max_threads(). Read at the start of each region, so a budget raised mid-run is used from
+/// the next region on (the stepper's results do not depend on the thread count).
+inline int region_threads() {
+  const std::atomic<int>* b = this_thread_budget();
+  return b ? std::max(1, b->load(std::memory_order_relaxed)) : max_threads();
 }
 
 inline int thread_id() {

@@ -10,6 +10,7 @@
 #include "fdem/io/atomic_file.hpp"
 #include "fdem/io/file_lock.hpp"
 #include "fdem/parallel/openmp.hpp"
+#include "fdem/parallel/run_across.hpp"
 #include "fdem/sweep/point.hpp"
 #include "fdem/sweep/progress.hpp"
 #include "fdem/sweep/result_file.hpp"
@@ -23,6 +24,7 @@
 #include <fstream>
 #include <functional>
 #include <iostream>
+#include <mutex>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -460,16 +462,15 @@ inline sweep_result run_sweep(const sweep_spec& spec, const problem& f,
 
   std::atomic<bool> stop{false};
   std::atomic<std::size_t> started{0};
+  std::mutex record_lock;
   // One point: compute outside the lock, then append its row and report under the lock.
   auto run_one = [&](std::size_t k, int inner_threads) {
     if (stop.load() || started.fetch_add(1) >= to_run) return;
     const double t_point = now();
     std::string error;
     const std::string row = detail::compute_row(spec, f, k, inner_threads, opt.precision, error);
-#ifdef _OPENMP
-#pragma omp critical(fdem_sweep_lock)
-#endif
     {
+      const std::lock_guard<std::mutex> g(record_lock);
       const double t = now();
       if (!rec.record(k, row, error, t, t - t_point)) stop.store(true);
     }
@@ -477,14 +478,9 @@ inline sweep_result run_sweep(const sweep_spec& spec, const problem& f,
 
   const long npend = static_cast<long>(pending.size());
   if (res.mode == parallelism::across_points) {
-#ifdef _OPENMP // without OpenMP the loop is serial (and -Wunknown-pragmas stays quiet)
-#pragma omp parallel for schedule(dynamic, 1) num_threads(res.threads)
-#endif
-    for (long q = 0; q < npend; ++q) {
-      // This thread's nested regions (the stepper's) get one thread whatever the nesting ICVs.
-      parallel::set_threads(1);
-      run_one(pending[static_cast<std::size_t>(q)], 1);
-    }
+    // One point per thread; the last points running get the cores of threads with none left.
+    parallel::run_across(pending.size(), res.threads,
+                         [&](std::size_t q) { run_one(pending[q], 1); });
   } else {
     const int before = parallel::max_threads();
     parallel::set_threads(res.threads);
