@@ -217,10 +217,17 @@ void check_blocks(const fuzz::scene& sc, const fdem::rock_mass<Space>& rm,
     far = std::max(far, v.cwiseAbs().maxCoeff());
   // (The general cutter merges within 1e-9 of the domain's extent, at least 1e-9 m.)
   const double merge = general ? 1e-9 * std::max(far, 1.0) : 1e-9 * cell_size;
-  const double geo_tol = 4 * merge + 64 * 2.2e-16 * far;
+  const double rounding = 64 * 2.2e-16 * far;
+  const double geo_tol = 4 * merge + rounding;
   // Vertices stored at absolute coordinates carry that rounding (64 epsilons of `far`); a measure
   // computed from them moves by it times surface / measure, at most D / (the finest spacing).
-  const double far_rel = 64 * 2.2e-16 * far * D / finest;
+  const double far_rel = rounding * D / finest;
+  // A vertex the cutters compute on an edge of a convex parent (a clipped point, a trace's break
+  // point) is off that edge's line by its own rounding, an absolute distance of a few ulps of the
+  // coordinates (`rounding` bounds it); the other vertices are the parent's own. So a block is
+  // convex to that distance, not to an angle: is_convex_ccw's 1e-12 rad read seed 478's break
+  // point, 4e-17 m off a 0.15 m joint trace next to its 2.9e-5 m rock bridge, as a concave turn
+  // (the regression "fuzz: the general cutter's trace break points..." below).
 
   // --- blocks: convex, positive mass, positive-definite inertia, tags on their planes
   double sum = 0.0, surface = 0.0;
@@ -236,7 +243,7 @@ void check_blocks(const fuzz::scene& sc, const fdem::rock_mass<Space>& rm,
     REQUIRE(cond > 1e-14); // positive definite and numerically so
     const auto faces = faces_of(shape);
     const auto verts = vertices(shape);
-    if constexpr (D == 2) REQUIRE(fdem::geometry::is_convex_ccw(shape.outline));
+    if constexpr (D == 2) REQUIRE(fdem::geometry::is_convex_ccw(shape.outline, rounding));
     if constexpr (D == 3) REQUIRE(faces.size() >= 4);
     vec closure = vec::Zero();
     for (const auto& f : faces) {
@@ -543,4 +550,39 @@ TEST_CASE("fuzz: the general cutter (1-4 sets, non-convex sections, persistence)
               "%ld steps\n",
               t.cases, t.empty, t.blocks, t.contacts, t.steps);
   CHECK(t.cases > 0);
+}
+
+TEST_CASE("fuzz: the general cutter's trace break points next to a short piece (21 seeds of "
+          "478-1878) are convex to round-off: the same invariants",
+          "[fuzz]") {
+  // Found by FDEM_FUZZ_CASES=2000 of the case above (session 4): in plane strain, a
+  // non-persistent set's edge is split into open trace and rock bridge at break points
+  // a + (z - a) t (cut_plane_strain), each off the line a z by its own rounding: at most 0.47
+  // epsilons of the largest coordinate over these seeds (seed 478's block 45: 4e-17 m, the
+  // coordinates about 1 m). Next to a short piece (2.9e-5 m there; 2.9e-6 to 3e-3 m, 950 to
+  // 7.4e4 merge tolerances over these seeds, so drop_thin_pieces keeps them by design) that is a
+  // turn of up to 1.4e-11 rad, above is_convex_ccw's 1e-12, and the check of every block's
+  // convexity failed. Every failing vertex is such a break point (its two edges carry different
+  // tags). No double lies on a general line, so the cutter cannot place the point exactly on it;
+  // and dropping the pieces an angle test cannot resolve (below about 1e-4 of the coordinates:
+  // half an epsilon over 1e-12) would remove real trace and bridge lengths (1 cm on a 100 m
+  // slope). The fix is the check's: a computed block is convex to a distance, its rounding
+  // (check_blocks), which every block meets; the cutter and its blocks stay bit for bit as they
+  // were.
+  hard::one_thread serial;
+  tally t;
+  for (const std::uint64_t seed : {478,  601,  610,  653,  680,  733,  841,  916,  939,  969, 1001,
+                                   1033, 1301, 1388, 1454, 1459, 1507, 1546, 1752, 1801, 1878}) {
+    fdem::scene general;
+    const fuzz::scene sc = fuzz::random_general_scene(seed, general);
+    INFO("replay: FDEM_FUZZ_SEED=" << seed << "  scene: " << sc.describe());
+    REQUIRE_FALSE(sc.three_d);
+    const auto cut = fdem::generate_scene_blocks<plane_strain>(general);
+    // The seed still makes the case: a block the angle test reads as concave (if the cutter or
+    // the scene generator change, find new seeds with FDEM_FUZZ_CASES=2000 of the case above).
+    CHECK(std::any_of(cut.blocks.blocks.begin(), cut.blocks.blocks.end(),
+                      [](const auto& b) { return !fdem::geometry::is_convex_ccw(b.outline); }));
+    check_blocks<plane_strain>(sc, cut.blocks, cut.materials, true, t);
+  }
+  CHECK(t.cases == 21);
 }

@@ -122,6 +122,37 @@ TEST_CASE("polygon clipping by a half-plane and convex intersection", "[geometry
   CHECK(fdem::geometry::intersect_convex(sq, fdem::rectangle(2, 0, 3, 1)).empty());
 }
 
+TEST_CASE("polygon convexity: a turn angle for given polygons, a dent depth for computed ones",
+          "[geometry]") {
+  using fdem::geometry::is_convex_ccw;
+  using fdem::geometry::polygon;
+  // Every value below is a power of two or a sum of a few, so every cross product is exact and
+  // the dents are the closed forms named.
+  const double d = std::ldexp(1.0, -30);
+  // The unit square with a vertex at (1/2, d) on its bottom edge: a dent of depth d exactly
+  // ((b - a) x (c - b) = -d over a chord of length 1), a turn of 4 d = 3.7e-9 rad.
+  const polygon dent{{0, 0}, {0.5, d}, {1, 0}, {1, 1}, {0, 1}};
+  CHECK_FALSE(is_convex_ccw(dent));
+  CHECK_FALSE(is_convex_ccw(dent, d / 2));
+  CHECK(is_convex_ccw(dent, 2 * d));
+  // The same vertex pushed outward is convex at any tolerance; a collinear one is too.
+  const polygon bulge{{0, 0}, {0.5, -d}, {1, 0}, {1, 1}, {0, 1}};
+  CHECK(is_convex_ccw(bulge));
+  CHECK(is_convex_ccw(bulge, 0.0));
+  CHECK(is_convex_ccw(polygon{{0, 0}, {0.5, 0}, {1, 0}, {1, 1}, {0, 1}}, 0.0));
+  // Clockwise is refused at any tolerance.
+  CHECK_FALSE(is_convex_ccw(polygon{{0, 1}, {1, 1}, {1, 0}, {0, 0}}, 0.5));
+  // A break point 2^-20 m from an edge's end and 2^-50 m (4 epsilons of the unit coordinates,
+  // the size of its rounding) inside the edge's line, as the general cutter's trace breaks are
+  // (tests/test_fuzz_geometry.cpp): a turn of 2^-30 rad, which the angle test refuses, and a dent
+  // of 2^-50 exactly, within a rounding tolerance of 64 epsilons.
+  const double r = std::ldexp(1.0, -50);
+  const polygon near_end{{0, 0}, {1 - std::ldexp(1.0, -20), r}, {1, 0}, {1, 1}, {0, 1}};
+  CHECK_FALSE(is_convex_ccw(near_end));
+  CHECK(is_convex_ccw(near_end, 64 * 2.2e-16));
+  CHECK_FALSE(is_convex_ccw(near_end, r / 2));
+}
+
 TEST_CASE("polyhedron mass properties: cube, box, oblique parallelepiped", "[geometry]") {
   const std::array<vec3, 3> axes{vec3::UnitX(), vec3::UnitY(), vec3::UnitZ()};
   SECTION("cube of side L: V = L^3, I = m L^2/6") {

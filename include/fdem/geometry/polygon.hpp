@@ -137,7 +137,9 @@ inline bool contains(const polygon& p, const vec2& x, double tol = 1e-12) {
   return inside;
 }
 
-/// True when the polygon is convex and counter-clockwise.
+/// True when the polygon is convex and counter-clockwise: no turn to the right by more than an
+/// angle of 1e-12 rad. For polygons given exactly (a scene's section); a computed outline, whose
+/// vertices carry round-off, needs the overload with a distance tolerance below.
 inline bool is_convex_ccw(const polygon& p) {
   const std::size_t n = p.size();
   if (n < 3) return false;
@@ -145,6 +147,25 @@ inline bool is_convex_ccw(const polygon& p) {
     const vec2 e1 = p[(i + 1) % n] - p[i];
     const vec2 e2 = p[(i + 2) % n] - p[(i + 1) % n];
     if (e1.x() * e2.y() - e1.y() * e2.x() < -1e-12 * e1.norm() * e2.norm()) return false;
+  }
+  return signed_area(p) > 0;
+}
+
+/// True when the polygon is counter-clockwise and convex within the distance `tol`: no vertex
+/// lies more than `tol` inside the chord between its two neighbours. A vertex computed on an edge
+/// (a clipped point, a trace's break point) is off the edge's line by its rounding, an absolute
+/// distance, which next to a short piece of the edge can be a turn above the angle test's 1e-12.
+inline bool is_convex_ccw(const polygon& p, double tol) {
+  const std::size_t n = p.size();
+  if (n < 3) return false;
+  for (std::size_t i = 0; i < n; ++i) {
+    const vec2& a = p[i];
+    const vec2& b = p[(i + 1) % n];
+    const vec2& c = p[(i + 2) % n];
+    const vec2 e1 = b - a, e2 = c - b;
+    // e1 x e2 = (b - a) x (c - a): the chord's length times b's distance to the right of a -> c
+    // (outward); a dent lies to its left.
+    if (e1.x() * e2.y() - e1.y() * e2.x() < -tol * (c - a).norm()) return false;
   }
   return signed_area(p) > 0;
 }
