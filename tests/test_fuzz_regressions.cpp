@@ -70,8 +70,11 @@ TEST_CASE("fuzz defect 2: a non-ASCII character outside strings and comments ('2
              !Contains("non-ASCII"));
 }
 
-TEST_CASE("fuzz defect 3 (toml_parse_value_assert): a '}' where an array expects a value ('[[}') "
-          "is refused, not undefined behaviour in toml++",
+// The name spells out the artifact's "[[}": an unbalanced '[' in a test's name makes CMake's
+// list of the discovered tests (catch_discover_tests) hold every later name in one entry, which
+// ctest ran as one filter that matched no test, so this case and the ones after it never ran.
+TEST_CASE("fuzz defect 3 (toml_parse_value_assert): a '}' where an array expects a value (two "
+          "opening brackets, then '}') is refused, not undefined behaviour in toml++",
           "[fuzz][scene_file]") {
   // libFuzzer's third crash (artifact crash-2a7120e0, kept whole in
   // tests/fuzz/regressions/toml_parse_value_assert.toml: "points_m = [[}}}..."): toml++ 3.3's
