@@ -142,10 +142,10 @@ TEST_CASE("polygon convexity: a turn angle for given polygons, a dent depth for 
   CHECK(is_convex_ccw(polygon{{0, 0}, {0.5, 0}, {1, 0}, {1, 1}, {0, 1}}, 0.0));
   // Clockwise is refused at any tolerance.
   CHECK_FALSE(is_convex_ccw(polygon{{0, 1}, {1, 1}, {1, 0}, {0, 0}}, 0.5));
-  // A break point 2^-20 m from an edge's end and 2^-50 m (4 epsilons of the unit coordinates,
-  // the size of its rounding) inside the edge's line, as the general cutter's trace breaks are
-  // (tests/test_fuzz_geometry.cpp): a turn of 2^-30 rad, which the angle test refuses, and a dent
-  // of 2^-50 exactly, within a rounding tolerance of 64 epsilons.
+  // A break point 2^-20 m from an edge's end and 2^-50 m inside the edge's line (4 epsilons of
+  // the unit coordinates: a few times the rounding of a point computed there), as the general
+  // cutter's trace breaks are (tests/test_fuzz_geometry.cpp): a turn of 2^-30 rad, which the
+  // angle test refuses, and a dent of 2^-50 exactly, within a rounding tolerance of 64 epsilons.
   const double r = std::ldexp(1.0, -50);
   const polygon near_end{{0, 0}, {1 - std::ldexp(1.0, -20), r}, {1, 0}, {1, 1}, {0, 1}};
   CHECK_FALSE(is_convex_ccw(near_end));
