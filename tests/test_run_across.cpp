@@ -63,14 +63,18 @@ TEST_CASE("run_across rethrows the failure of the lowest job once every job has 
 TEST_CASE("a thread out of jobs gives its budget to the first job still running") {
   SECTION("2 threads, 3 jobs: job 0 ends with both") {
     std::atomic<int> quick_done{0};
+    std::atomic<bool> first_read{false};
     int first = 0, last = 0;
     bool handed = false;
     fdem::parallel::run_across(3, 2, [&](std::size_t k) {
       if (k > 0) {
+        // Not done before job 0 has read its budget: else the hand-over could come first.
+        CHECK(wait_for([&] { return first_read.load(); }, std::chrono::seconds(20)));
         ++quick_done;
         return;
       }
       first = fdem::parallel::region_threads();
+      first_read = true;
       // The other thread takes jobs 1 and 2, finds none left and hands its budget over.
       handed =
           wait_for([&] { return fdem::parallel::region_threads() == 2; }, std::chrono::seconds(20));
@@ -86,7 +90,7 @@ TEST_CASE("a thread out of jobs gives its budget to the first job still running"
     fdem::parallel::run_across(2, 3, [&](std::size_t k) {
       (k == 0 ? budget0 : budget1) = fdem::parallel::region_threads();
     });
-    CHECK(budget0 == 2);
+    CHECK(budget0 >= 2); // 2, or 3 if job 1 was already done and handed its core over
     CHECK(budget1 >= 1); // 1, or 3 if job 0 was already done when it was read
   }
   SECTION("after the run, the threads' budgets are gone") {

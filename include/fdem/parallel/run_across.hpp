@@ -21,10 +21,11 @@ namespace fdem::parallel {
 /// budget (this_thread_budget) to the job still running that was started first (under a
 /// longest-first order, the longest), whose stepper regions use the extra threads from their
 /// next do_steps call on. So the last, longest job does not end alone on one core while the
-/// others idle. Results cannot move: the stepper's are the same for any thread count. Each job
-/// thread's other parallel regions (model set-up) run on that thread alone. Job exceptions are
-/// caught; once every job has run, the one of the lowest k is rethrown. threads <= 1: the jobs
-/// run in order on the calling thread, with its OpenMP setting.
+/// others idle. With more threads than jobs, job 0 also gets the threads no job took. Results
+/// cannot move: the stepper's are the same for any thread count. Each job thread's other parallel
+/// regions (model set-up) run on that thread alone. Job exceptions are caught; once every job has
+/// run, the one of the lowest k is rethrown. threads <= 1: the jobs run in order on the calling
+/// thread, with its OpenMP setting.
 template <class Job> void run_across(std::size_t n, int threads, Job&& job) {
   std::vector<std::exception_ptr> errors(n);
   auto run_one = [&](std::size_t k) {
@@ -45,12 +46,13 @@ template <class Job> void run_across(std::size_t n, int threads, Job&& job) {
       bool running = false;
     };
     const std::unique_ptr<slot[]> slots(new slot[static_cast<std::size_t>(workers)]);
-    // The threads' cores are the budget: the first jobs' threads also get the cores no worker
-    // took (threads > n).
-    for (int e = 0; e < threads - workers; ++e)
-      slots[static_cast<std::size_t>(e % workers)].budget.fetch_add(1);
     std::atomic<std::size_t> next{0};
     std::mutex hand_over;
+    // Budget not yet in a running job's hands (guarded by `hand_over`): the cores no worker took
+    // (threads > n), kept for job 0, the longest; and a finished thread's budget when no job was
+    // registered as running (a job claimed but not yet registered), for the next to register.
+    int spare = threads - workers;
+    bool spare_for_job0 = spare > 0;
     auto worker = [&](int w) {
       slot& me = slots[static_cast<std::size_t>(w)];
       set_threads(1); // the job's set-up regions: this thread only
@@ -62,6 +64,11 @@ template <class Job> void run_across(std::size_t n, int threads, Job&& job) {
           const std::lock_guard<std::mutex> g(hand_over);
           me.job = k;
           me.running = true;
+          if (k == 0 || !spare_for_job0) {
+            me.budget.fetch_add(spare);
+            spare = 0;
+            spare_for_job0 = false;
+          }
         }
         run_one(k);
       }
@@ -72,7 +79,11 @@ template <class Job> void run_across(std::size_t n, int threads, Job&& job) {
         slot& s = slots[static_cast<std::size_t>(v)];
         if (s.running && (to == nullptr || s.job < to->job)) to = &s;
       }
-      if (to != nullptr) to->budget.fetch_add(me.budget.exchange(0));
+      const int mine = me.budget.exchange(0);
+      if (to != nullptr)
+        to->budget.fetch_add(mine);
+      else
+        spare += mine;
       this_thread_budget() = nullptr;
     };
     std::vector<std::thread> pool;
