@@ -92,13 +92,11 @@ template <class Job> void run_across(std::size_t n, int threads, Job&& job) {
       for (int w = 0; w < workers; ++w)
         pool.emplace_back(worker, w);
     } catch (const std::system_error&) {
-      // No more threads: those started take every job (they draw from `next`); with none, this
-      // thread does, its setting restored after.
-      if (pool.empty()) {
-        const int before = max_threads();
-        worker(0);
-        set_threads(before);
-      }
+      // No more threads: those started take every job (they draw from `next`); with none, the
+      // jobs run in order on this thread with its OpenMP setting, as for threads <= 1.
+      if (pool.empty())
+        for (std::size_t k = 0; k < n; ++k)
+          run_one(k);
     }
     for (auto& t : pool)
       t.join();
