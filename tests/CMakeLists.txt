@@ -74,6 +74,7 @@ target_compile_definitions(test_checkpoint
                            PRIVATE FDEM_CHECKPOINT_CHILD="$<TARGET_FILE:checkpoint_child>")
 fdem_add_test(test_vtk test_vtk.cpp)
 fdem_add_test(test_tilt test_tilt.cpp)
+fdem_add_test(test_initial_state test_initial_state.cpp)
 if(tomlplusplus_FOUND)
   fdem_add_test(test_scene_file test_scene_file.cpp)
   target_link_libraries(test_scene_file PRIVATE tomlplusplus::tomlplusplus)

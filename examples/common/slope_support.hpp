@@ -107,14 +107,16 @@ inline fdem::slope_scene sect41_scene(const dem_settings& d = {}, double c_mpa =
 }
 
 /// Runs a plan stage by stage like fdem::run_plan (depth 0 first: the unexcavated slope under
-/// gravity), never stopping at a failure, and calls `after(record, model)` after each stage.
+/// gravity, relaxed by `start`'s method), never stopping at a failure, and calls
+/// `after(record, model)` after each stage.
 template <class Space, class T, class After>
-std::vector<fdem::stage_record>
-run_stages(fdem::slope_model<Space, T>& sm, const fdem::excavation_plan& plan,
-           const fdem::relax_options& relax, int monitor, After&& after) {
+std::vector<fdem::stage_record> run_stages(fdem::slope_model<Space, T>& sm,
+                                           const fdem::excavation_plan& plan,
+                                           const fdem::relax_options& relax, int monitor,
+                                           After&& after, const fdem::initial_state& start = {}) {
   stepper st;
   std::vector<fdem::stage_record> out;
-  out.push_back(fdem::run_stage(sm, st, 0.0, fdem::cut{-1e300, 1e300}, relax, monitor));
+  out.push_back(fdem::run_start(sm, st, relax, start, monitor));
   after(out.back(), sm.model);
   for (const auto& stage : plan) {
     out.push_back(fdem::run_stage(sm, st, stage.depth, stage.region, relax, monitor));
@@ -212,6 +214,7 @@ dem_depth critical_depth_with(const fdem::slope_scene& s, const dem_settings& d,
   o.max_depth = max_depth;
   o.refine = d.march ? fdem::critical_depth_options::march : fdem::critical_depth_options::bisect;
   o.march_back = d.march_back;
+  o.start = d.start;
   o.relax.energy_window_steps = d.energy_window_steps;
   auto sm = build(s, d, o.relax);
   dem_depth out;

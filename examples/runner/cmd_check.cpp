@@ -1,7 +1,8 @@
 // `fdem check SCENE`: parses and validates the scene, builds its model (a block count over the
 // memory is refused by the library before it allocates, with its estimate) and prints what a
 // run would use: space, combination, blocks, contacts, lump points, memory, time step, stages.
-// Writes nothing.
+// With --relax-start it also relaxes stage 0 (the unexcavated scene, by the scene's
+// initial_state) and prints each set's broken and slipping lump points. Writes nothing.
 #include "cmd_check.hpp"
 
 #include "fdem/excavation/scene_plan.hpp"
@@ -13,7 +14,8 @@ namespace runner {
 
 namespace {
 
-template <class Space> void report(const fdem::io::scene_document& doc, const runner_context& ctx) {
+template <class Space, class Law, class Damping>
+int report(const fdem::io::scene_document& doc, const runner_context& ctx, bool relax_start) {
   const auto& s = doc.scene;
   auto p = prepare<Space>(s);
   const auto& m = p.sm.model;
@@ -46,8 +48,22 @@ template <class Space> void report(const fdem::io::scene_document& doc, const ru
                 << (s.search.march ? "march back " + std::to_string(s.search.march_back) : "bisect")
                 << "\n";
   os << std::setprecision(2) << std::fixed;
+  row("initial state") << fdem::to_string(s.solver.start.method);
+  if (s.solver.start.method == fdem::initial_state::ramped)
+    os << " (gravity over " << s.solver.start.ramp_steps << " steps)";
+  os << "\n";
+  int status = exit_ok;
+  if (relax_start) {
+    auto st = fdem::scene_stepper<Law, Damping>(s);
+    const auto r0 = fdem::run_start(p.sm, st, p.relax, s.solver.start);
+    row("start") << fdem::to_string(r0.relax.verdict) << " in " << r0.relax.steps << " steps, "
+                 << r0.relax.wall_seconds << " s (" << r0.relax.reason << ")\n";
+    os << start_state_text(s, r0);
+    if (r0.relax.verdict == fdem::verdict::undecided) status = exit_no_answer;
+  }
   row("check time") << ctx.clock.seconds() << " s\n";
   std::cout << os.str();
+  return status;
 }
 
 } // namespace
@@ -55,10 +71,15 @@ template <class Space> void report(const fdem::io::scene_document& doc, const ru
 void add_check_command(CLI::App& app, runner_context& ctx, int& exit_status) {
   auto* cmd = app.add_subcommand("check", "validate a scene and print what a run would use");
   add_common_options(*cmd, ctx);
-  on_scene(*cmd, ctx, exit_status, "check", [&ctx](const auto& doc, auto space, auto, auto) {
-    report<typename decltype(space)::type>(doc, ctx);
-    return exit_ok;
-  });
+  static bool relax_start = false;
+  cmd->add_flag("--relax-start", relax_start,
+                "also relax stage 0 (the unexcavated scene) and print each set's broken and "
+                "slipping lump points");
+  on_scene(*cmd, ctx, exit_status, "check",
+           [&ctx](const auto& doc, auto space, auto law, auto damping) {
+             return report<typename decltype(space)::type, typename decltype(law)::type,
+                           typename decltype(damping)::type>(doc, ctx, relax_start);
+           });
 }
 
 } // namespace runner

@@ -38,6 +38,7 @@ int search(const fdem::io::scene_document& doc, runner_context& ctx) {
       .integer("steps", r.steps)
       .str("reason", r.reason);
   j.sub("result", result);
+  if (!r.history.empty()) j.sub("start_state", start_state_json(s, r.history.front()));
   j.sub("stages", stage_verdicts(r.history));
   j.num("wall_seconds", wall);
   const std::string csv = write_result(ctx, "critical_depth.csv", stage_csv(r.history));
@@ -50,6 +51,7 @@ int search(const fdem::io::scene_document& doc, runner_context& ctx) {
   else
     os << "no critical depth: " << r.reason << "\n";
   os << "stages " << r.stages << ", steps " << r.steps << "\n";
+  if (!r.history.empty()) os << start_state_text(s, r.history.front());
   print_report(os, wall, {csv, js});
   return r.found ? exit_ok : exit_no_answer;
 }

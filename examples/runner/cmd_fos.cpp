@@ -3,8 +3,9 @@
 // of safety F (fdem::factor_of_safety: c, tan(phi) and optionally sigma_t divided by F until the
 // state fails) from that equilibrium. When a stage on the way fails, F is taken at the deepest
 // stable stage instead (rebuilt from the start). An optional [fos] table sets the search;
-// options given on the command line override it. Writes fos.csv (one row per trial) and
-// fos.json (the summary, with the mechanism of the failed trial at the bracket's top).
+// options given on the command line override it. Writes fos.csv (one row per trial),
+// fos_stages.csv (the stages run, each set's broken and slipping points) and fos.json (the
+// summary, with the start state and the mechanism of the failed trial at the bracket's top).
 #include "cmd_fos.hpp"
 
 #include "fdem/stability/factor_of_safety.hpp"
@@ -142,9 +143,11 @@ int fos(const fdem::io::scene_document& doc, const fos_request& rq, runner_conte
   json mech = json::object();
   mech.add("moving_blocks", "[" + blocks + "]").add("slip_points", "[" + points + "]");
   j.sub("mechanism", mech);
+  j.sub("start_state", start_state_json(s, history.front()));
   j.sub("stages", stage_verdicts(history));
   j.num("wall_seconds", wall);
   const std::string csv = write_result(ctx, "fos.csv", trials.text());
+  const std::string stages_csv = write_result(ctx, "fos_stages.csv", stage_csv(history));
   const std::string js = write_result(ctx, "fos.json", j.text() + "\n");
 
   std::ostringstream os;
@@ -156,7 +159,8 @@ int fos(const fdem::io::scene_document& doc, const fos_request& rq, runner_conte
   else
     os << "no factor of safety: " << r.reason << "\n";
   os << "trials " << r.trials << ", moving blocks " << r.failure.moving_blocks.size() << "\n";
-  print_report(os, wall, {csv, js});
+  os << start_state_text(s, history.front());
+  print_report(os, wall, {csv, stages_csv, js});
   return r.found ? exit_ok : exit_no_answer;
 }
 

@@ -4,8 +4,9 @@
 // realisation, run as a resumable sweep (a rerun resumes; realisation i draws the same inputs on
 // any thread count). Beside the DEM, Eq. 9 on the same inputs (the LEM's triangular wedge on
 // set `lem_set`'s dip). Writes probability_points.csv (per realisation: inputs, Eq. 9's Ds, the
-// DEM's Ds and bracket), probability_fragility.csv (P(Ds < D) with 95 % Wilson bands, DEM and
-// LEM) and probability.json (quantiles of Ds with the order-statistic band of the median).
+// DEM's Ds and bracket, each joint set's broken and slipping points at the start),
+// probability_fragility.csv (P(Ds < D) with 95 % Wilson bands, DEM and LEM) and probability.json
+// (quantiles of Ds with the order-statistic band of the median).
 #include "cmd_probability.hpp"
 
 #include "fdem/io/uncertainty_file.hpp"
@@ -77,6 +78,9 @@ int probability(const fdem::io::scene_document& doc, const probability_request& 
     columns.push_back("shift" + std::to_string(k + 1));
   for (const char* c : {"ds_lem_m", "ds_dem_m", "failed_dem_m", "stages", "steps"})
     columns.emplace_back(c);
+  for (std::size_t k = 0; k < nsets; ++k)
+    for (const char* c : {"_start_points", "_start_broken", "_start_slipping"})
+      columns.push_back("set" + std::to_string(k + 1) + c);
   fdem::io::make_directories(ctx.out);
   fdem::sweep::sweep_spec spec{"probability", ctx.out + "/probability_points.csv",
                                fdem::sweep::grid({{"realisation", index}}), columns};
@@ -105,6 +109,14 @@ int probability(const fdem::io::scene_document& doc, const probability_request& 
     row.push_back(r.found ? r.failed_depth : NAN);
     row.push_back(static_cast<double>(r.stages));
     row.push_back(static_cast<double>(r.steps));
+    // The start state (depth 0) of this realisation, per joint set.
+    for (std::size_t k = 0; k < nsets; ++k) {
+      const bool have = !r.history.empty() && k < r.history.front().point_states.size();
+      const auto p0 = have ? r.history.front().point_states[k] : fdem::set_point_state{};
+      row.push_back(have ? p0.points : NAN);
+      row.push_back(have ? p0.broken : NAN);
+      row.push_back(have ? p0.slipping : NAN);
+    }
     return row;
   };
 

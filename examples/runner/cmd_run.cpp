@@ -30,12 +30,14 @@ int run(const fdem::io::scene_document& doc, runner_context& ctx, bool through) 
   model_counts(j, p.sm.model);
   j.boolean("through_failure", through);
   j.integer("stages_planned", stages).integer("stages_run", static_cast<long long>(history.size()));
+  j.sub("start_state", start_state_json(s, history.front()));
   j.sub("stages", stage_verdicts(history));
   j.num("wall_seconds", wall);
   const std::string csv = write_result(ctx, "run.csv", stage_csv(history));
   const std::string js = write_result(ctx, "run.json", j.text() + "\n");
 
   std::ostringstream os;
+  os << start_state_text(s, history.front());
   for (const auto& r : history)
     os << "depth " << r.depth << " m: " << fdem::to_string(r.relax.verdict) << " (" << r.relax.steps
        << " steps, " << r.relax.reason << ")\n";

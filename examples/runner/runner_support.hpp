@@ -480,16 +480,91 @@ template <class Model> void model_counts(json& j, const Model& m) {
   j.integer("lump_points", static_cast<long long>(m.num_contacts()) * Model::space::points);
 }
 
-/// Stages as CSV: one row per stage in the order run.
+/// The point-state columns of a stage CSV: set<k>_points, set<k>_broken, set<k>_slipping for
+/// each material k = 1..n (the scene's joint sets in order, then its intact rock if any).
+inline std::string point_state_header(std::size_t materials) {
+  std::string h;
+  for (std::size_t k = 1; k <= materials; ++k) {
+    const std::string p = ",set" + std::to_string(k);
+    h += p + "_points" + p + "_broken" + p + "_slipping";
+  }
+  return h;
+}
+
+/// A stage's point-state columns (point_state_header's), empty columns where it has none.
+inline std::string point_state_cells(const std::vector<fdem::set_point_state>& v,
+                                     std::size_t materials) {
+  std::string c;
+  for (std::size_t k = 0; k < materials; ++k)
+    c += k < v.size() ? "," + std::to_string(v[k].points) + "," + std::to_string(v[k].broken) +
+                            "," + std::to_string(v[k].slipping)
+                      : std::string(",,,");
+  return c;
+}
+
+/// Stages as CSV: one row per stage in the order run, with each set's broken and slipping lump
+/// points at the stage's end (the depth-0 row: the start state).
 inline std::string stage_csv(const std::vector<fdem::stage_record>& history) {
-  example::csv out("order,depth_m,verdict,removed_blocks,steps,force_ratio,kinetic_ratio,"
-                   "max_displacement_m,moving_blocks,slip_points,wall_s");
-  int k = 0;
+  std::size_t materials = 0;
   for (const auto& r : history)
+    materials = std::max(materials, r.point_states.size());
+  example::csv out("order,depth_m,verdict,removed_blocks,steps,force_ratio,kinetic_ratio,"
+                   "max_displacement_m,moving_blocks,slip_points,wall_s" +
+                   point_state_header(materials));
+  int k = 0;
+  for (const auto& r : history) {
+    std::ostringstream last; // the wall time as csv::row writes numbers, then the set columns
+    last << std::setprecision(10) << r.relax.wall_seconds
+         << point_state_cells(r.point_states, materials);
     out.row(++k, r.depth, fdem::to_string(r.relax.verdict), r.removed, r.relax.steps, r.relax.ratio,
             r.relax.kinetic_ratio, r.relax.max_displacement, r.relax.moving_blocks.size(),
-            r.relax.slipping_points.size(), r.relax.wall_seconds);
+            r.relax.slipping_points.size(), last.str());
+  }
   return out.text();
+}
+
+/// The name of material k of a scene's model: its set's, or "intact_rock" past the sets (the
+/// general cutter's rock bridges and construction cuts).
+inline std::string material_label(const fdem::scene& s, int k) {
+  return k < static_cast<int>(s.sets.size()) ? s.sets[static_cast<std::size_t>(k)].name
+                                             : std::string("intact_rock");
+}
+
+/// The start state of a scene's run (its depth-0 stage `r0`): how it was reached, in how many
+/// steps and seconds, and each set's lump points, broken and slipping (with fractions), so that
+/// a damaged start is seen before any answer is trusted.
+inline json start_state_json(const fdem::scene& s, const fdem::stage_record& r0) {
+  const fdem::initial_state& start = s.solver.start;
+  json j = json::object();
+  j.str("initial_state", fdem::to_string(start.method));
+  if (start.method == fdem::initial_state::ramped)
+    j.integer("gravity_ramp_steps", start.ramp_steps);
+  j.str("verdict", fdem::to_string(r0.relax.verdict));
+  j.integer("steps", r0.relax.steps).num("wall_seconds", r0.relax.wall_seconds);
+  json sets = json::array();
+  for (const auto& p : r0.point_states) {
+    json e = json::object();
+    e.integer("set", p.material + 1).str("name", material_label(s, p.material));
+    e.str("material", p.name).integer("points", p.points);
+    e.integer("broken", p.broken).num("broken_fraction", p.broken_fraction());
+    e.integer("slipping", p.slipping).num("slipping_fraction", p.slipping_fraction());
+    sets.add("", e.text());
+  }
+  j.sub("sets", sets);
+  return j;
+}
+
+/// The start state as text: how it was reached, then one line per set.
+inline std::string start_state_text(const fdem::scene& s, const fdem::stage_record& r0) {
+  std::ostringstream os;
+  os << "start state (" << fdem::to_string(s.solver.start.method)
+     << "): " << fdem::to_string(r0.relax.verdict) << " in " << r0.relax.steps << " steps\n";
+  os << std::fixed << std::setprecision(1);
+  for (const auto& p : r0.point_states)
+    os << "  set " << p.material + 1 << " (" << material_label(s, p.material) << ", " << p.name
+       << "): " << p.points << " points, " << p.broken << " broken (" << 100 * p.broken_fraction()
+       << " %), " << p.slipping << " slipping (" << 100 * p.slipping_fraction() << " %)\n";
+  return os.str();
 }
 
 /// Stages as a JSON array of {depth_m, verdict, steps, reason}.

@@ -46,6 +46,7 @@ inline critical_depth_options search_options(const scene& s, const relax_options
   o.max_depth = s.excavation.max_depth;
   o.refine = s.search.march ? critical_depth_options::march : critical_depth_options::bisect;
   o.march_back = s.search.march_back;
+  o.start = s.solver.start;
   o.relax = relax;
   return o;
 }
@@ -68,7 +69,8 @@ prepared_scene<Space, T> prepare_scene(const scene& s, const Rule& rule = Rule{}
           std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()};
 }
 
-/// Runs the scene's plan stage by stage (depth 0 first: the unexcavated scene under gravity) up
+/// Runs the scene's plan stage by stage (depth 0 first: the unexcavated scene under gravity,
+/// relaxed by the scene's solver.start) up
 /// to plan stage `last` (-1: the whole plan; 0: depth 0 only), never stopping at a failure unless
 /// `stop_at_failure`; `observe` (no_stage_observer's contract) sees each stage at its end state
 /// (a snapshot of it is `model.save()`).
@@ -78,17 +80,18 @@ std::vector<stage_record> run_stages(prepared_scene<Space, T>& p, Stepper& st,
                                      int last = -1) {
   std::vector<stage_record> out;
   const auto& model = p.sm.model;
-  auto stage = [&](double depth, const stage_region& region) {
+  auto stage = [&](double depth, const stage_region* region) {
     detail::announce_stage(observe, depth);
-    out.push_back(run_stage(p.sm, st, depth, region, p.relax));
+    out.push_back(region ? run_stage(p.sm, st, depth, *region, p.relax)
+                         : run_start(p.sm, st, p.relax, p.sm.scene.solver.start));
     detail::report_stage(observe, out.back(), model);
     return !stop_at_failure || out.back().relax.verdict == verdict::stable;
   };
-  if (!stage(0.0, stage_region{})) return out;
+  if (!stage(0.0, nullptr)) return out;
   const auto plan = excavation_plan_of(p.sm.scene);
   const std::size_t n = last < 0 ? plan.size() : std::min(plan.size(), std::size_t(last));
   for (std::size_t k = 0; k < n; ++k)
-    if (!stage(plan[k].depth, plan[k].region)) break;
+    if (!stage(plan[k].depth, &plan[k].region)) break;
   return out;
 }
 

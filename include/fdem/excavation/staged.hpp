@@ -5,6 +5,7 @@
 
 #include "fdem/excavation/procedure.hpp"
 #include "fdem/excavation/scene_plan.hpp"
+#include "fdem/integrate/initial_state.hpp"
 #include "fdem/integrate/relax.hpp"
 #include "fdem/io/checkpoint_file.hpp"
 #include "fdem/scene/build.hpp"
@@ -26,6 +27,9 @@ struct stage_record {
   int removed = 0;                 ///< blocks this stage removed
   relax_result relax;              ///< the stage's relaxation (verdict, steps, slip points...)
   double monitor_displacement = 0; ///< total displacement of the monitored block [m], if any
+  /// Broken and slipping lump points of each material at the stage's end (depth 0: the start
+  /// state the excavation begins from).
+  std::vector<set_point_state> point_states;
 };
 
 /// The stage observer a search or a run has when none is given: does nothing, compiles to nothing.
@@ -102,17 +106,34 @@ stage_record run_stage(SM& sm, Stepper& st, double depth, const Region& region,
   sm.model.begin_stage();
   r.relax = relax(st, sm.model, slope_relax_defaults(sm.scene, opt));
   if (monitor >= 0) r.monitor_displacement = sm.model.displacement(monitor).norm();
+  r.point_states = point_states_by_set(sm.model);
   return r;
 }
 
-/// Runs a plan stage by stage (after relaxing the unexcavated slope under gravity, recorded as
-/// depth 0); stops after the first stage that is not stable when `stop_at_failure`.
+/// Stage 0: the unexcavated model (nothing removed) relaxed under gravity by `start`'s method
+/// (relax_initial_state), recorded as depth 0 with its start state.
+template <class SM, class Stepper>
+stage_record run_start(SM& sm, Stepper& st, const relax_options& opt,
+                       const initial_state& start = {}, int monitor = -1) {
+  detail::require(monitor >= -1 && monitor < sm.model.num_blocks(), "stage monitor block", monitor,
+                  "must be -1 (none) or a block index of the model");
+  stage_record r;
+  sm.model.begin_stage();
+  r.relax = relax_initial_state(st, sm.model, slope_relax_defaults(sm.scene, opt), start);
+  if (monitor >= 0) r.monitor_displacement = sm.model.displacement(monitor).norm();
+  r.point_states = point_states_by_set(sm.model);
+  return r;
+}
+
+/// Runs a plan stage by stage (after relaxing the unexcavated slope under gravity by `start`'s
+/// method, recorded as depth 0); stops after the first stage that is not stable when
+/// `stop_at_failure`.
 template <class SM, class Stepper, class Plan>
 std::vector<stage_record> run_plan(SM& sm, Stepper& st, const Plan& plan,
                                    const relax_options& opt = {}, int monitor = -1,
-                                   bool stop_at_failure = true) {
+                                   bool stop_at_failure = true, const initial_state& start = {}) {
   std::vector<stage_record> out;
-  out.push_back(run_stage(sm, st, 0.0, cut{-1e300, 1e300}, opt, monitor));
+  out.push_back(run_start(sm, st, opt, start, monitor));
   if (out.back().relax.verdict != verdict::stable && stop_at_failure) return out;
   for (const auto& s : plan) {
     out.push_back(run_stage(sm, st, s.depth, s.region, opt, monitor));
@@ -139,7 +160,8 @@ struct critical_depth_options {
   /// (marching again would rerun the same stages to the same verdicts).
   enum refine_type { bisect, march };
   refine_type refine = bisect;
-  int march_back = 1; ///< coarse stable stages to back off before marching (`march` only)
+  int march_back = 1;    ///< coarse stable stages to back off before marching (`march` only)
+  initial_state start{}; ///< how the unexcavated model (depth 0) is brought to equilibrium
   /// Checkpoint file ("" = none): written atomically after every finished stage; a search
   /// started with an existing checkpoint of the same model, settings and stepper type resumes
   /// from its last finished stage, bitwise as if never interrupted, and one of another search
@@ -154,6 +176,7 @@ struct critical_depth_options {
     detail::require_non_negative("critical depth max_depth [m]", max_depth);
     detail::require(monitor >= -1, "critical_depth_options.monitor", monitor,
                     "must be -1 (none) or a block index");
+    start.validate();
     relax.validate();
   }
 };
@@ -227,9 +250,34 @@ io::run_settings search_settings(const critical_depth_options& o, const Stepper&
   s.add("search.monitor", o.monitor);
   s.add("search.refine", o.refine == critical_depth_options::march ? "march" : "bisect");
   s.add("search.march_back", o.march_back);
+  s.add("search.initial_state", to_string(o.start.method));
+  s.add("search.gravity_ramp_steps", o.start.ramp_steps);
   io::add_settings(s, "relax.", o.relax);
   io::add_settings(s, st);
   return s;
+}
+
+inline void put_point_states(io::byte_writer& w, const std::vector<set_point_state>& v) {
+  w.put<std::uint64_t>(v.size());
+  for (const auto& p : v) {
+    w.put(p.material);
+    w.put(p.name);
+    w.put(p.points);
+    w.put(p.broken);
+    w.put(p.slipping);
+  }
+}
+
+inline std::vector<set_point_state> get_point_states(io::byte_reader& r) {
+  std::vector<set_point_state> v(r.get<std::uint64_t>());
+  for (auto& p : v) {
+    p.material = r.get<int>();
+    p.name = r.get_string();
+    p.points = r.get<int>();
+    p.broken = r.get<int>();
+    p.slipping = r.get<int>();
+  }
+  return v;
 }
 
 inline void put_result(io::byte_writer& w, const critical_depth_result& r) {
@@ -246,6 +294,7 @@ inline void put_result(io::byte_writer& w, const critical_depth_result& r) {
     w.put(s.removed);
     io::put_relax(w, s.relax);
     w.put(s.monitor_displacement);
+    put_point_states(w, s.point_states);
   }
   io::put_relax(w, r.failure);
 }
@@ -265,6 +314,7 @@ inline critical_depth_result get_result(io::byte_reader& r) {
     s.removed = r.get<int>();
     s.relax = io::get_relax(r);
     s.monitor_displacement = r.get<double>();
+    s.point_states = get_point_states(r);
   }
   x.failure = io::get_relax(r);
   return x;
@@ -392,7 +442,7 @@ critical_depth_result find_critical_depth(SM& sm, Stepper& st,
     // The unexcavated slope must stand under its own weight. For horizontal layers the whole
     // front wedge ahead of the final face starts in place: depth 0 means no layer removed yet.
     detail::announce_stage(observe, 0.0);
-    if (!record(run_stage(sm, st, 0.0, cut{-1e300, 1e300}, opt.relax, opt.monitor))) {
+    if (!record(run_start(sm, st, opt.relax, opt.start, opt.monitor))) {
       res.failure = res.history.back().relax;
       const bool undecided = res.failure.verdict == verdict::undecided;
       res.found = !undecided;

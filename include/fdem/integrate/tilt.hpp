@@ -7,6 +7,7 @@
 #pragma once
 
 #include "fdem/detail/require.hpp"
+#include "fdem/integrate/initial_state.hpp"
 #include "fdem/integrate/relax.hpp"
 #include "fdem/model/model.hpp"
 
@@ -52,8 +53,11 @@ struct tilt_options {
   double resolution = 0.0017453292519943296; ///< [rad] 0.1 deg: the refined march's step
   double max_angle = 1.0471975511965976;     ///< [rad] 60 deg: give up (no failure) past this
   relax_options relax;                       ///< verdict of each angle
-  double gravity = 9.81;                     ///< [m/s^2]
-  double table_top = 0.0;                    ///< [m] z of the table's top (lever arms)
+  /// How the table, at rest and unstressed, first reaches equilibrium at the start angle (and
+  /// the level table of the fresh trials); the later angles carry the state.
+  initial_state initial{};
+  double gravity = 9.81;  ///< [m/s^2]
+  double table_top = 0.0; ///< [m] z of the table's top (lever arms)
   /// A moving block rotates when |d theta| times its top's height above the table exceeds this
   /// share of its centroid's displacement: a rigid turn about a point on the table gives >= 1,
   /// a slide ~0.
@@ -76,6 +80,7 @@ struct tilt_options {
     detail::require_positive("tilt_options.rotation_share", rotation_share);
     detail::require(std::isfinite(combined_share) && combined_share > 0 && combined_share < 0.5,
                     "tilt_options.combined_share", combined_share, "must be in (0, 0.5)");
+    initial.validate();
     relax.validate();
   }
 };
@@ -159,12 +164,15 @@ tilt_kinematics classify_motion(const Model& m, const state_of<Model>& before,
   return k;
 }
 
-/// Relaxes `m` at one angle from its current state; displacements count from here.
+/// Relaxes `m` at one angle from its current state; displacements count from here. `from_rest`:
+/// the model is at rest and unstressed, and reaches equilibrium by `opt.initial`'s method.
 template <class Stepper, class Model>
-relax_result relax_at_angle(Stepper& stepper, Model& m, double beta, const tilt_options& opt) {
+relax_result relax_at_angle(Stepper& stepper, Model& m, double beta, const tilt_options& opt,
+                            bool from_rest = false) {
   m.set_gravity(tilted_gravity(beta, opt.gravity));
   m.begin_stage();
-  return relax(stepper, m, opt.relax);
+  return from_rest ? relax_initial_state(stepper, m, opt.relax, opt.initial)
+                   : relax(stepper, m, opt.relax);
 }
 
 /// The failure distance relax() uses for `m` with `opt` (MODEL.md: 10 % of the smallest block).
@@ -207,14 +215,14 @@ tilt_result tilt_until_failure(Stepper& stepper, Model& m, const tilt_options& o
   opt.validate();
   tilt_result res;
   const double moving = opt.relax.moving_fraction * failure_distance_of(m, opt.relax);
-  auto run = [&](double beta) {
-    tilt_stage s{beta, relax_at_angle(stepper, m, beta, opt)};
+  auto run = [&](double beta, bool from_rest = false) {
+    tilt_stage s{beta, relax_at_angle(stepper, m, beta, opt, from_rest)};
     res.steps += s.relax.steps;
     res.stages.push_back(s);
     after(static_cast<const tilt_stage&>(s), static_cast<const Model&>(m));
     return s.relax.verdict == verdict::stable;
   };
-  if (!run(opt.start)) {
+  if (!run(opt.start, true)) {
     res.failed = true;
     res.failure_angle = opt.start;
     res.reason = "not stable at the start angle: " + res.stages.back().relax.reason;
@@ -266,9 +274,7 @@ template <class Stepper, class Model>
 double bisect_failure_angle(Stepper& stepper, Model& m, double lo, double hi,
                             const tilt_options& opt, long* steps = nullptr) {
   opt.validate();
-  m.set_gravity(tilted_gravity(0.0, opt.gravity));
-  m.begin_stage();
-  const auto r0 = relax(stepper, m, opt.relax);
+  const auto r0 = relax_at_angle(stepper, m, 0.0, opt, true);
   detail::require(r0.verdict == verdict::stable, "level-table relaxation", to_string(r0.verdict),
                   "must be stable before the fresh trials");
   const auto level = m.save();

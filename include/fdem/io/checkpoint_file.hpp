@@ -26,7 +26,7 @@
 namespace fdem::io {
 
 /// Version of the checkpoint layout; a file of another version is refused.
-constexpr std::uint32_t checkpoint_version = 2;
+constexpr std::uint32_t checkpoint_version = 3;
 
 /// 64-bit FNV-1a over bytes, continuing from `h`.
 inline std::uint64_t fnv1a(const void* data, std::size_t n,

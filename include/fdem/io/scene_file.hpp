@@ -271,6 +271,7 @@ inline void read_solver(toml_table_reader& r, solver_spec& s) {
   s.lump_rule = static_cast<solver_spec::lump_type>(
       r.choice("lump_rule", s.lump_rule, {"corner", "gauss", "centre"}));
   s.density_scaling = r.boolean("density_scaling", s.density_scaling);
+  read_initial_state(r, s.start);
   if (auto relax = r.table("relax")) read_relax(*relax, s.relax);
   r.finish();
 }

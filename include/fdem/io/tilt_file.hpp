@@ -87,6 +87,7 @@ inline tilt_document read_tilt_table(toml_table_reader& r) {
   t.resolution = r.angle("resolution_deg", t.resolution, {0, 90, true, false});
   t.max_angle = r.angle("max_deg", t.max_angle, {0, 90, true, true});
   t.relax.max_steps = r.integer("max_steps", t.relax.max_steps, 1, 1000000000LL);
+  read_initial_state(r, t.initial);
   d.fresh_check = r.boolean("fresh_check", d.fresh_check);
   r.finish();
   try {

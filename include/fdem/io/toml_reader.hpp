@@ -6,6 +6,7 @@
 #pragma once
 
 #include "fdem/detail/require.hpp"
+#include "fdem/integrate/initial_state.hpp"
 #include "fdem/rockmass/material.hpp"
 
 #include <toml++/toml.h>
@@ -520,6 +521,18 @@ inline toml::table parse_toml(std::string_view text, const std::string& source_n
         detail::where(e.source()) + ": TOML syntax error: " + std::string(e.description()), "",
         static_cast<long>(e.source().begin.line), static_cast<long>(e.source().begin.column));
   }
+}
+
+/// The keys of an fdem::initial_state in a table (a scene's [solver], a tilt file's [tilt]):
+/// `initial_state` and, with "ramped" only, `gravity_ramp_steps`.
+inline void read_initial_state(toml_table_reader& r, initial_state& start) {
+  start.method = static_cast<initial_state::method_type>(
+      r.choice("initial_state", start.method, {"elastic_first", "ramped", "sudden"}));
+  start.ramp_steps =
+      static_cast<long>(r.integer("gravity_ramp_steps", start.ramp_steps, 1, 1000000000LL));
+  if (r.has("gravity_ramp_steps") && start.method != initial_state::ramped)
+    r.fail(r.node_of("gravity_ramp_steps"), "gravity_ramp_steps",
+           "is read only with initial_state = \"ramped\"");
 }
 
 } // namespace fdem::io

@@ -37,6 +37,8 @@ struct dem_settings {
   /// Shift of the set-1 planes normal to themselves, as a fraction of the spacing, from the
   /// default position (a plane through the toe): where the planes cross the cut's floor.
   double set1_shift = 0.0;
+  /// How the unexcavated slope reaches equilibrium (docs/MODEL_CHOICES.md).
+  initial_state start{};
   /// Steps per window of the energy failure criterion (relax_options::energy_window_steps, whose
   /// library default is 2000): a stage fails when the kinetic energy rises over 4 windows while
   /// the ratio stays above 1e-2. With 1000 a sliding wedge is called failed after 5000 steps
@@ -80,6 +82,7 @@ inline slope_scene slope(const slope_geometry& g, double theta_deg, const joint_
 /// search of `d`, density scaling and the energy window of `d`.
 inline scene with_settings(scene s, const dem_settings& d) {
   s.solver.density_scaling = d.density_scaling;
+  s.solver.start = d.start;
   s.solver.relax.energy_window_steps = d.energy_window_steps;
   s.search.step = d.step;
   s.search.resolution = d.resolution;

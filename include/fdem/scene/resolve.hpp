@@ -181,6 +181,11 @@ inline void validate(const scene& s) {
   } catch (const invalid_parameter& ex) {
     throw invalid_parameter(std::string(ex.what()) + " (scene.solver.relax)");
   }
+  try {
+    v.start.validate();
+  } catch (const invalid_parameter& ex) {
+    throw invalid_parameter(std::string(ex.what()) + " (scene.solver)");
+  }
   require_field(std::isfinite(s.search.step) && s.search.step > 0, "scene.search.step [m]",
                 s.search.step, "must be finite and > 0");
   require_field(std::isfinite(s.search.resolution) && s.search.resolution > 0,

@@ -8,6 +8,7 @@
 
 #include "fdem/detail/require.hpp"
 #include "fdem/geometry/polygon.hpp"
+#include "fdem/integrate/initial_state.hpp"
 #include "fdem/integrate/relax.hpp"
 #include "fdem/rockmass/joint_set.hpp"
 #include "fdem/rockmass/material.hpp"
@@ -94,6 +95,7 @@ struct solver_spec {
   double damping_coefficient = 0.8;
   lump_type lump_rule = corner;
   bool density_scaling = true; ///< clipped slivers scaled to the median block's time step
+  initial_state start{};       ///< how the unexcavated scene (depth 0) reaches equilibrium
   relax_options relax = [] {
     relax_options r;
     r.energy_window_steps = 1000; // what every slope example uses (docs/REPRODUCTION.md)
