@@ -69,7 +69,8 @@ config::depth_state stage_to(slope_model<plane_strain>& sm, example::stepper& st
 }
 
 /// The model of a slope scene with the examples' settings, its relaxation options set (time step
-/// of the density scaling, failure distance) and the unexcavated slope relaxed under gravity.
+/// of the density scaling, failure distance) and the unexcavated slope relaxed under gravity (by
+/// the settings' initial state).
 std::unique_ptr<slope_model<plane_strain>> standing_slope(const slope_scene& sc,
                                                           const example::dem_settings& d,
                                                           example::stepper& stp,
@@ -77,8 +78,7 @@ std::unique_ptr<slope_model<plane_strain>> standing_slope(const slope_scene& sc,
   rx.energy_window_steps = d.energy_window_steps;
   auto sm = std::make_unique<slope_model<plane_strain>>(example::build(sc, d, rx));
   rx = slope_relax_defaults(sm->scene, rx);
-  sm->model.begin_stage();
-  if (relax(stp, sm->model, rx).verdict != verdict::stable)
+  if (run_start(*sm, stp, rx, d.start).relax.verdict != verdict::stable)
     throw std::runtime_error("the unexcavated slope does not stand");
   return sm;
 }

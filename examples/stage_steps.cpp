@@ -33,7 +33,7 @@ template <class Damping> void run(const char* name, Damping damping, int max_dep
   long total = 0;
   for (int k = 0; k <= max_depth; ++k) {
     const cut c = k == 0 ? cut{-1e300, 1e300} : excavation_procedure::vertical().at(g, k);
-    const auto r = run_stage(sm, st, k, c, ro);
+    const auto r = k == 0 ? run_start(sm, st, ro, d.start) : run_stage(sm, st, k, c, ro);
     total += r.relax.steps;
     double omega = 0;
     if constexpr (detail::is_adaptive_damping<Damping>::value) omega = st.damping.omega_estimate();
