@@ -1,18 +1,25 @@
 // Limit equilibrium of the rock above one sliding plane in an arbitrary cross-section polygon,
 // computed by clipping rather than by a closed form: the LEM that sees the same slope as the DEM
-// ("ds_lem_geometry") and the independent check of Eqs. 8 and 13.
+// ("ds_lem_geometry"), the independent check of Eqs. 8 and 13, and the same block under a tension
+// crack, water, seismic coefficients, surcharge and an anchor.
 #pragma once
 
 #include "fdem/detail/require.hpp"
 #include "fdem/geometry/polygon.hpp"
+#include "fdem/lem/limit_equilibrium.hpp"
+#include "fdem/lem/loads.hpp"
 #include "fdem/lem/plane_failure.hpp"
+#include "fdem/lem/section_water.hpp"
 
 #include <Eigen/Core>
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <optional>
 #include <sstream>
 #include <string>
+#include <vector>
 
 namespace fdem::lem {
 
@@ -50,6 +57,33 @@ inline double section_size(const geometry::polygon& section) {
   return size;
 }
 
+/// Sliding length and exit of a wedge whose region is set: the edges on the plane's line; refuses
+/// a base that crosses air (a point of it outside `section`).
+inline void measure_base(polygon_wedge& w, const geometry::polygon& section, double tol) {
+  const Eigen::Vector2d along(std::cos(w.plane.theta), std::sin(w.plane.theta));
+  const Eigen::Vector2d up(-along.y(), along.x());
+  const Eigen::Vector2d& p0 = w.plane.point;
+  const geometry::polygon& region = w.region;
+  double far = 0.0;
+  w.sliding_length = 0.0;
+  w.exit = p0;
+  for (std::size_t i = 0, n = region.size(); i < n; ++i) {
+    const Eigen::Vector2d& a = region[i];
+    const Eigen::Vector2d& b = region[(i + 1) % n];
+    if (std::abs(up.dot(a - p0)) > tol || std::abs(up.dot(b - p0)) > tol) continue;
+    const Eigen::Vector2d mid = 0.5 * (a + b);
+    fdem::detail::require(geometry::contains(section, mid, tol), "section", mid.transpose(),
+                          "has air under the rock above the plane at this point: the profile is "
+                          "outside the single-wedge assumption");
+    w.sliding_length += (b - a).norm();
+    for (const Eigen::Vector2d* v : {&a, &b})
+      if (along.dot(*v - p0) > far) {
+        far = along.dot(*v - p0);
+        w.exit = *v;
+      }
+  }
+}
+
 } // namespace detail
 
 /// The rock of `section` (a simple polygon, either orientation) above `plane` and ahead of its
@@ -81,23 +115,7 @@ inline polygon_wedge wedge_above_plane(const geometry::polygon& section,
     return w;
   }
   w.area = std::abs(geometry::signed_area(region));
-
-  double far = 0.0;
-  for (std::size_t i = 0, n = region.size(); i < n; ++i) {
-    const Eigen::Vector2d& a = region[i];
-    const Eigen::Vector2d& b = region[(i + 1) % n];
-    if (std::abs(up.dot(a - p0)) > tol || std::abs(up.dot(b - p0)) > tol) continue;
-    const Eigen::Vector2d mid = 0.5 * (a + b);
-    fdem::detail::require(geometry::contains(section, mid, tol), "section", mid.transpose(),
-                          "has air under the rock above the plane at this point: the profile is "
-                          "outside the single-wedge assumption");
-    w.sliding_length += (b - a).norm();
-    for (const Eigen::Vector2d* v : {&a, &b})
-      if (along.dot(*v - p0) > far) {
-        far = along.dot(*v - p0);
-        w.exit = *v;
-      }
-  }
+  detail::measure_base(w, section, tol);
   return w;
 }
 
@@ -121,6 +139,196 @@ inline double factor_of_safety(const polygon_wedge& wedge, const joint_strength&
 inline double factor_of_safety_polygon(const geometry::polygon& section, const sliding_plane& plane,
                                        const joint_strength& strength, double unit_weight) {
   return factor_of_safety(wedge_above_plane(section, plane), strength, unit_weight);
+}
+
+/// Every load on a section's block besides its weight.
+struct section_loads {
+  std::optional<double> crack_y; ///< a vertical tension crack at this y (m): the block ends there
+  section_water water;
+  seismic_coefficients seismic;
+  surcharge_loads surcharge; ///< acts on the block's upward-facing ground surface, in plan
+  section_anchor anchor;
+};
+
+/// F of a loaded block of a section and the forces it comes from (N/m along strike).
+struct section_result {
+  polygon_wedge wedge;   ///< the block: above the plane, ahead of the crack if there is one
+  sliding_check sliding; ///< F, its status and N', S, the resistance
+  double weight = 0.0;
+  double crack_depth = 0.0; ///< the crack face's height (m); 0 without a crack
+  Eigen::Vector2d base_water_force = Eigen::Vector2d::Zero();    ///< on the sliding surface
+  Eigen::Vector2d crack_water_force = Eigen::Vector2d::Zero();   ///< in the crack
+  Eigen::Vector2d surface_water_force = Eigen::Vector2d::Zero(); ///< free water on the ground
+  double surcharge_force = 0.0;
+  Eigen::Vector2d active_force = Eigen::Vector2d::Zero(); ///< all loads but reaction and passive
+};
+
+namespace detail {
+
+enum class edge_kind { base, crack, ground };
+
+inline edge_kind classify_edge(const polygon_wedge& w, const std::optional<double>& crack_y,
+                               const Eigen::Vector2d& a, const Eigen::Vector2d& b, double tol) {
+  const Eigen::Vector2d up(-std::sin(w.plane.theta), std::cos(w.plane.theta));
+  if (std::abs(up.dot(a - w.plane.point)) <= tol && std::abs(up.dot(b - w.plane.point)) <= tol)
+    return edge_kind::base;
+  if (crack_y && std::abs(a.x() - *crack_y) <= tol && std::abs(b.x() - *crack_y) <= tol)
+    return edge_kind::crack;
+  return edge_kind::ground;
+}
+
+} // namespace detail
+
+/// F of the rock above `plane` in `section` (as wedge_above_plane), cut at `loads.crack_y` by a
+/// vertical tension crack, under its weight with kh and kv, water (a phreatic surface on every
+/// face below it, or the textbook's crack-and-plane distribution), surcharge on its ground
+/// surface and an anchor; resolved as in lem/limit_equilibrium.hpp. Throws invalid_parameter for
+/// a bad section, plane or load, a crack that does not cut the block, or a water surface that
+/// does not span it.
+inline section_result analyse_polygon_wedge(const geometry::polygon& section,
+                                            const sliding_plane& plane,
+                                            const joint_strength& strength, double unit_weight,
+                                            const section_loads& loads) {
+  detail::require_strength(strength);
+  fdem::detail::require_positive("unit_weight", unit_weight);
+  detail::require_section_water(loads.water);
+  detail::require_seismic(loads.seismic);
+  detail::require_surcharge(loads.surcharge);
+  detail::require_anchor(loads.anchor);
+  section_result r;
+  r.wedge = wedge_above_plane(section, plane);
+  polygon_wedge& w = r.wedge;
+  fdem::detail::require(w.area > 0.0, "wedge.area", w.area,
+                        "must be > 0: there is no rock above the sliding plane");
+  const double tol =
+      1e-12 * std::max(detail::section_size(section), plane.point.cwiseAbs().maxCoeff());
+  if (loads.crack_y) {
+    const double yc = *loads.crack_y;
+    if (!(std::isfinite(yc) && yc > plane.point.x() + tol && yc < w.exit.x() - tol)) {
+      std::ostringstream os;
+      os << "must cut the block: a y strictly between the plane's foot " << plane.point.x()
+         << " m and its exit " << w.exit.x() << " m";
+      const std::string allowed = os.str();
+      fdem::detail::require(false, "crack_y", yc, allowed.c_str());
+    }
+    w.region = geometry::simplify(geometry::clip(w.region, {1.0, 0.0}, yc), tol);
+    w.area = std::abs(geometry::signed_area(w.region));
+    detail::measure_base(w, section, tol);
+  }
+  if (geometry::signed_area(w.region) < 0.0) std::reverse(w.region.begin(), w.region.end());
+  r.weight = unit_weight * w.area;
+
+  const Eigen::Vector2d along(std::cos(plane.theta), std::sin(plane.theta));
+  double s_min = std::numeric_limits<double>::infinity(), s_max = -s_min;
+  for (std::size_t i = 0, n = w.region.size(); i < n; ++i) {
+    const Eigen::Vector2d& a = w.region[i];
+    const Eigen::Vector2d& b = w.region[(i + 1) % n];
+    const detail::edge_kind kind = detail::classify_edge(w, loads.crack_y, a, b, tol);
+    if (kind == detail::edge_kind::crack) r.crack_depth += (b - a).norm();
+    if (kind == detail::edge_kind::base)
+      for (const Eigen::Vector2d* v : {&a, &b}) {
+        s_min = std::min(s_min, along.dot(*v - plane.point));
+        s_max = std::max(s_max, along.dot(*v - plane.point));
+      }
+    if (kind == detail::edge_kind::ground && b.x() < a.x()) // faces up: rock below, a ccw edge
+      r.surcharge_force += surcharge_on(loads.surcharge, b.x(), a.x());
+  }
+
+  const section_water& water = loads.water;
+  const double crack_base_z = loads.crack_y ? w.exit.y() : 0.0;
+  const double crack_water = water.fill * r.crack_depth;
+  const double peak_head = 0.5 * water.fill * along.y() * (s_max - s_min);
+  const auto plane_head = [&](const Eigen::Vector2d& x) {
+    const double u = (along.dot(x - plane.point) - s_min) / (s_max - s_min);
+    return loads.crack_y ? crack_water * u : peak_head * (1.0 - std::abs(2.0 * u - 1.0));
+  };
+  for (std::size_t i = 0, n = w.region.size(); water.kind != section_water_kind::dry && i < n;
+       ++i) {
+    const Eigen::Vector2d& a = w.region[i];
+    const Eigen::Vector2d& b = w.region[(i + 1) % n];
+    const detail::edge_kind kind = detail::classify_edge(w, loads.crack_y, a, b, tol);
+    double integral = 0.0;
+    if (water.kind == section_water_kind::phreatic) {
+      integral = detail::positive_head_integral(
+          a, b, detail::phreatic_breaks(water.surface, a, b), [&](const Eigen::Vector2d& x) {
+            return detail::phreatic_level(water.surface, x.x()) - x.y();
+          });
+    } else if (kind == detail::edge_kind::base) {
+      std::vector<double> breaks{0.0, 1.0};
+      const double sa = along.dot(a - plane.point), sb = along.dot(b - plane.point);
+      const double mid = 0.5 * (s_min + s_max);
+      if (!loads.crack_y && (mid - sa) * (mid - sb) < 0.0)
+        breaks.insert(breaks.begin() + 1, (mid - sa) / (sb - sa));
+      integral = detail::positive_head_integral(a, b, breaks, plane_head);
+    } else if (kind == detail::edge_kind::crack) {
+      integral = detail::positive_head_integral(a, b, {0.0, 1.0}, [&](const Eigen::Vector2d& x) {
+        return crack_base_z + crack_water - x.y();
+      });
+    }
+    const Eigen::Vector2d force = detail::edge_water_force(a, b, water.unit_weight, integral);
+    (kind == detail::edge_kind::base    ? r.base_water_force
+     : kind == detail::edge_kind::crack ? r.crack_water_force
+                                        : r.surface_water_force) += force;
+  }
+
+  const Eigen::Vector2d anchor = loads.anchor.force * detail::anchor_direction(loads.anchor);
+  const bool active = loads.anchor.mode == anchor_mode::active;
+  r.active_force = detail::body_force(r.weight, loads.seismic) +
+                   Eigen::Vector2d(0.0, -r.surcharge_force) + r.base_water_force +
+                   r.crack_water_force + r.surface_water_force +
+                   (active ? anchor : Eigen::Vector2d::Zero());
+  r.sliding = check_sliding(r.active_force, active ? Eigen::Vector2d::Zero() : anchor, plane.theta,
+                            w.sliding_length, strength);
+  return r;
+}
+
+/// The textbook water's fill (loads.water.kind must be hoek_bray) at which F falls to `target`.
+inline lem_root polygon_fill_for_fos(const geometry::polygon& section, const sliding_plane& plane,
+                                     const joint_strength& strength, double unit_weight,
+                                     section_loads loads, double target = 1.0,
+                                     double tolerance = 1e-10) {
+  fdem::detail::require(loads.water.kind == section_water_kind::hoek_bray, "water.kind",
+                        static_cast<int>(loads.water.kind),
+                        "must be hoek_bray: a fill is the textbook distribution's; for a phreatic "
+                        "surface, bisect on its level with solve_for_fos");
+  return detail::fill_for_fos(
+      [&](double fill) {
+        loads.water.fill = fill;
+        return analyse_polygon_wedge(section, plane, strength, unit_weight, loads)
+            .sliding.factor_of_safety;
+      },
+      target, tolerance);
+}
+
+/// The kh (kv as given) at which the section's block reaches F = `target`: its yield acceleration.
+inline lem_root polygon_yield_kh(const geometry::polygon& section, const sliding_plane& plane,
+                                 const joint_strength& strength, double unit_weight,
+                                 section_loads loads, double target = 1.0,
+                                 double tolerance = 1e-10) {
+  return detail::yield_kh(
+      [&](double kh) {
+        loads.seismic.kh = kh;
+        return analyse_polygon_wedge(section, plane, strength, unit_weight, loads)
+            .sliding.factor_of_safety;
+      },
+      target, tolerance);
+}
+
+/// The anchor force (N/m, at the loads' anchor plunge and mode) that brings F to `target`.
+inline lem_root polygon_anchor_force_for_fos(const geometry::polygon& section,
+                                             const sliding_plane& plane,
+                                             const joint_strength& strength, double unit_weight,
+                                             section_loads loads, double target,
+                                             double relative_tolerance = 1e-12) {
+  loads.anchor.force = 0.0;
+  const double weight = analyse_polygon_wedge(section, plane, strength, unit_weight, loads).weight;
+  return detail::force_for_fos(
+      [&](double force) {
+        loads.anchor.force = force;
+        return analyse_polygon_wedge(section, plane, strength, unit_weight, loads)
+            .sliding.factor_of_safety;
+      },
+      weight, target, relative_tolerance, "anchor.force");
 }
 
 /// The Fig. 2 / Fig. 10 cross-section after a cut of depth D (0 <= D <= Z_L): a base of
