@@ -47,7 +47,8 @@ struct tension_crack {
   static tension_crack in_upper_slope(double depth) {
     return {crack_placement::depth_in_upper_slope, depth};
   }
-  /// Depth z (m) from the face down to the plane (needs psi_f < pi/2).
+  /// In the face, with its base on the plane z (m) below the crest level: the textbook's z for
+  /// this case (the crack's own height is plane_failure_result::crack_depth); needs psi_f < pi/2.
   static tension_crack in_face(double depth) { return {crack_placement::depth_in_face, depth}; }
   /// The crack position with the smallest F.
   static tension_crack critical() { return {crack_placement::critical, 0.0}; }
@@ -83,11 +84,11 @@ struct plane_failure_result {
   bool has_crack = false;
   double crack_y = 0.0;            ///< the crack's y (m from the toe); the plane's exit if none
   double crack_behind_crest = 0.0; ///< b (m), negative in the face
-  double crack_depth = 0.0;        ///< z (m); 0 without a crack
-  double water_depth = 0.0;        ///< z_w in the crack (m); the peak head on the plane if none
-  double uplift = 0.0;             ///< U (N/m), normal to the plane
-  double crack_water_force = 0.0;  ///< V (N/m), horizontal, out of the face
-  double surcharge_force = 0.0;    ///< surcharge resting on the block (N/m)
+  double crack_depth = 0.0; ///< the crack's height (m): its z in the upper slope; 0 without one
+  double water_depth = 0.0; ///< z_w in the crack (m); the peak head on the plane if none
+  double uplift = 0.0;      ///< U (N/m), normal to the plane
+  double crack_water_force = 0.0;                         ///< V (N/m), horizontal, out of the face
+  double surcharge_force = 0.0;                           ///< surcharge resting on the block (N/m)
   Eigen::Vector2d exit = Eigen::Vector2d::Zero();         ///< where the plane meets the upper slope
   Eigen::Vector2d active_force = Eigen::Vector2d::Zero(); ///< all loads but reaction and passive
   std::string note; ///< for a critical crack: how it was found, and whether F ties
@@ -173,14 +174,15 @@ inline double crack_y_of(const plane_section& p, const tension_crack& c) {
   case crack_placement::depth_in_face: {
     fdem::detail::require(p.face_angle < 0.5 * pi, "slope.face_angle", p.face_angle,
                           "must be below pi/2 for a crack in the face: a vertical face has none");
-    if (!(std::isfinite(c.value) && c.value > 0.0 && c.value < crest_depth)) {
+    if (!(std::isfinite(c.value) && c.value > crest_depth && c.value < p.height)) {
       std::ostringstream os;
-      os << "must be in (0, " << crest_depth
-         << ") m: a crack in the face is shallower than the plane under the crest";
+      os << "must be in (" << crest_depth << ", " << p.height
+         << ") m: a crack in the face reaches the plane deeper below the crest than the plane "
+            "under the crest, and above the toe";
       const std::string allowed = os.str();
       fdem::detail::require(false, "crack.value (depth)", c.value, allowed.c_str());
     }
-    return c.value / (1.0 / p.cot_face - p.tan_plane);
+    return (p.height - c.value) / p.tan_plane;
   }
   default:
     break;
