@@ -3,6 +3,8 @@
 #include "fdem/lem/plane_failure.hpp"
 #include "fdem/lem/polygon_wedge.hpp"
 
+#include "lem_test_support.hpp"
+
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -11,25 +13,17 @@
 
 using namespace fdem::lem;
 using Catch::Matchers::Contains;
+using lem_test::deg;
+using lem_test::thrown_message;
 
 namespace {
 
-constexpr double deg = 3.14159265358979323846 / 180.0;
 const joint_strength sect45_joint{0.2e6, 30 * deg}; // Sect. 4.5 / Table 1: c = 0.2 MPa, phi = 30
 constexpr double rock_unit_weight = 26.46e3;        // N/m^3
 
 // Round-off comparisons: every quantity here is a handful of trig calls and products of
 // O(1)..O(1e4) numbers, so 1e-12 relative leaves three orders of magnitude above double epsilon.
 constexpr double round_off = 1e-12;
-
-template <class F> std::string thrown_message(F&& f) {
-  try {
-    f();
-  } catch (const fdem::invalid_parameter& e) {
-    return e.what();
-  }
-  return "<no invalid_parameter thrown>";
-}
 
 } // namespace
 

@@ -7,6 +7,8 @@
 #include "fdem/lem/plane_failure.hpp"
 #include "fdem/lem/polygon_wedge.hpp"
 
+#include "lem_test_support.hpp"
+
 #include <Eigen/Dense>
 #include <catch2/catch.hpp>
 
@@ -16,10 +18,11 @@
 
 using namespace fdem::lem;
 using Catch::Matchers::Contains;
+using lem_test::deg;
+using lem_test::thrown_message;
 
 namespace {
 
-constexpr double deg = 3.14159265358979323846 / 180.0;
 constexpr double gamma_r = 26e3;   // N/m^3
 constexpr double gamma_w = 9.81e3; // N/m^3
 
@@ -27,15 +30,6 @@ constexpr double gamma_w = 9.81e3; // N/m^3
 // intersections of O(1e-2..1e7) numbers; 1e-11 relative is 1e5 double epsilons, far below any
 // modelling difference (a wrong term moves F by 1e-3 or more).
 constexpr double round_off = 1e-11;
-
-template <class F> std::string thrown_message(F&& f) {
-  try {
-    f();
-  } catch (const fdem::invalid_parameter& e) {
-    return e.what();
-  }
-  return "<no invalid_parameter thrown>";
-}
 
 // The textbook's plane failure with a horizontal upper slope and a crack z deep below the crest
 // level, in the upper slope or in the face, water z_w deep in it and kh, written out as printed.
