@@ -709,6 +709,18 @@ TEST_CASE("Wedge: the free body balances, computed another way", "[lem]") {
   CHECK(p.normal_a == Approx(r.normal_a).epsilon(1e-10));
   CHECK(p.driving_force == Approx(x[2] - t[2]).epsilon(1e-10));
   CHECK(p.factor_of_safety == Approx((resisting - t[2]) / (x[2] - t[2])).epsilon(1e-10));
+  // A surcharge pressure on the top face is a vertical force q times its plan area.
+  wedge_loads pressed = l, pushed = l;
+  pressed.surcharge_pressure = 50e3;
+  const wedge_result q = analyse_wedge(asymmetric, plane_a, plane_b, 25e3, pressed);
+  const Eigen::Vector3d top = r.vertices[1], ca = r.vertices[2], cb = r.vertices[3];
+  const double plan = 0.5 * std::abs((ca.x() - top.x()) * (cb.y() - top.y()) -
+                                     (cb.x() - top.x()) * (ca.y() - top.y()));
+  CHECK(q.surcharge_force == Approx(50e3 * plan).epsilon(round_off));
+  pushed.external_force += Eigen::Vector3d(0, 0, -50e3 * plan);
+  CHECK(q.factor_of_safety ==
+        Approx(analyse_wedge(asymmetric, plane_a, plane_b, 25e3, pushed).factor_of_safety)
+            .epsilon(round_off));
   // The anchor solver reaches its target.
   const lem_root need =
       wedge_anchor_force_for_fos(asymmetric, plane_a, plane_b, 25e3, wedge_with(1.0), 1.5);

@@ -68,7 +68,11 @@ struct wedge_loads {
   seismic_heading heading = seismic_heading::out_of_face;
   double heading_azimuth = 0.0; ///< rad, clockwise from north, for seismic_heading::azimuth
   wedge_anchor anchor;
-  Eigen::Vector3d external_force = Eigen::Vector3d::Zero(); ///< e.g. a surcharge's resultant (N)
+  /// uniform vertical pressure (Pa per square metre of plan) on the wedge's upper-slope face: a
+  /// surcharge spread over the whole top of the wedge; like external_force, no kh or kv on it
+  double surcharge_pressure = 0.0;
+  Eigen::Vector3d external_force =
+      Eigen::Vector3d::Zero(); ///< any other load, e.g. a line load (N)
 };
 
 /// How the wedge moves: along the line of intersection on both planes, on plane a or b alone
@@ -86,7 +90,8 @@ struct wedge_result {
   double volume = 0.0, weight = 0.0;
   double area_a = 0.0, area_b = 0.0;
   double water_force_a = 0.0, water_force_b = 0.0; ///< U_a, U_b
-  double normal_a = 0.0, normal_b = 0.0;           ///< effective normal forces in the mode found
+  double surcharge_force = 0.0; ///< the surcharge pressure times the top face's plan area (N)
+  double normal_a = 0.0, normal_b = 0.0; ///< effective normal forces in the mode found
   double driving_force = 0.0, resisting_force = 0.0;
   Eigen::Vector3d intersection = Eigen::Vector3d::Zero(); ///< unit, down the plunge
   double intersection_plunge = 0.0, intersection_trend = 0.0;
@@ -133,6 +138,7 @@ inline void require_wedge_inputs(const joint_strength& a, const joint_strength& 
   fdem::detail::require(std::isfinite(loads.anchor.plunge) &&
                             std::abs(loads.anchor.plunge) <= 0.5 * pi,
                         "anchor.plunge", loads.anchor.plunge, "must be in [-pi/2, pi/2] rad");
+  fdem::detail::require_non_negative("surcharge_pressure", loads.surcharge_pressure);
   fdem::detail::require(loads.external_force.allFinite(), "external_force",
                         loads.external_force.transpose(), "must be finite");
 }
@@ -213,6 +219,9 @@ inline wedge_result analyse_wedge(const wedge_slope& slope, const joint_strength
   r.water_force_a = peak * r.area_a / 3.0;
   r.water_force_b = peak * r.area_b / 3.0;
 
+  const Eigen::Vector3d& top = r.vertices[1];
+  const Eigen::Vector3d top_normal = (r.vertices[2] - top).cross(r.vertices[3] - top);
+  r.surcharge_force = loads.surcharge_pressure * 0.5 * std::abs(top_normal.z());
   Eigen::Vector3d heading = detail::horizontal(slope.face.dip_direction);
   if (loads.heading == seismic_heading::azimuth)
     heading = detail::horizontal(loads.heading_azimuth);
@@ -226,7 +235,8 @@ inline wedge_result analyse_wedge(const wedge_slope& slope, const joint_strength
   const Eigen::Vector3d passive = active ? Eigen::Vector3d::Zero() : anchor;
   r.active_force = loads.seismic.kh * r.weight * heading +
                    Eigen::Vector3d(0.0, 0.0, -(1.0 - loads.seismic.kv) * r.weight) +
-                   r.water_force_a * na + r.water_force_b * nb + loads.external_force +
+                   r.water_force_a * na + r.water_force_b * nb + loads.external_force -
+                   r.surcharge_force * Eigen::Vector3d::UnitZ() +
                    (active ? anchor : Eigen::Vector3d::Zero());
   const Eigen::Vector3d pressing = r.active_force + passive;
   const double scale = r.active_force.norm() + passive.norm();
