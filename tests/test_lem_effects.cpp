@@ -776,6 +776,36 @@ TEST_CASE("Wedge: one plane alone, lift-off and not driven", "[lem]") {
   CHECK(soaked.mode == wedge_mode::lifts_off);
 }
 
+TEST_CASE("Wedge: orientations from normals, and the wedge of a given face height", "[lem]") {
+  for (const plane_orientation& p :
+       {asymmetric.plane_a, asymmetric.plane_b, asymmetric.face, asymmetric.upper_slope}) {
+    const plane_orientation back = orientation_of(-3.0 * upward_normal(p));
+    CHECK(back.dip == Approx(p.dip).epsilon(round_off));
+    CHECK(back.dip_direction == Approx(p.dip_direction).epsilon(round_off));
+  }
+  CHECK(orientation_of({0.0, 0.0, 2.0}).dip == 0.0);
+  // Under a horizontal upper slope the line rises exactly the face's height.
+  const wedge_slope flat = wedge_from_face_height(asymmetric.plane_a, asymmetric.plane_b,
+                                                  asymmetric.face, {0.0, 0.0}, 25.0);
+  CHECK(flat.height == Approx(25.0).epsilon(round_off));
+  // Under a rising one, the crest point straight up the face from the daylight point lies on the
+  // upper slope through the line's top, 25 m above the daylight point.
+  const wedge_slope w = wedge_from_face_height(asymmetric.plane_a, asymmetric.plane_b,
+                                               asymmetric.face, asymmetric.upper_slope, 25.0);
+  CHECK(w.height > 25.0);
+  const wedge_result r = analyse_wedge(w, plane_a, plane_b, 25e3, {});
+  const double f = asymmetric.face.dip, dd = asymmetric.face.dip_direction;
+  const Eigen::Vector3d crest(-std::sin(dd) / std::tan(f) * 25.0,
+                              -std::cos(dd) / std::tan(f) * 25.0, 25.0);
+  CHECK(std::abs(upward_normal(w.upper_slope).dot(crest - r.vertices[1])) < 1e-12 * 25.0);
+  CHECK(std::abs(upward_normal(w.face).dot(crest)) < 1e-12 * 25.0);
+  CHECK_THAT(thrown_message([&] {
+               wedge_from_face_height(asymmetric.plane_a, asymmetric.plane_b, asymmetric.face,
+                                      asymmetric.upper_slope, -1.0);
+             }),
+             Contains("face_height = -1"));
+}
+
 TEST_CASE("Wedge: planes that cut off no wedge are refused by name", "[lem]") {
   const auto msg = [](const wedge_slope& w) {
     return thrown_message([&] { analyse_wedge(w, plane_a, plane_b, 25e3, {}); });

@@ -31,12 +31,54 @@ inline Eigen::Vector3d upward_normal(const plane_orientation& p) {
           std::cos(p.dip)};
 }
 
+/// The plane_orientation of a plane with normal `n` (either sense, need not be unit): dip from
+/// the upward normal's tilt, dip direction from its horizontal part (0 for a horizontal plane).
+inline plane_orientation orientation_of(const Eigen::Vector3d& n) {
+  fdem::detail::require(n.allFinite() && n.norm() > 0.0, "normal", n.transpose(),
+                        "must be finite and non-zero");
+  const Eigen::Vector3d up = n.z() < 0.0 ? Eigen::Vector3d(-n.normalized()) : n.normalized();
+  const double horizontal = std::hypot(up.x(), up.y());
+  double direction = horizontal > 0.0 ? std::atan2(up.x(), up.y()) : 0.0;
+  if (direction < 0.0) direction += 2.0 * detail::pi;
+  return {std::atan2(horizontal, up.z()), direction};
+}
+
 /// The wedge's planes and size: the line of intersection of joint planes a and b daylights in the
 /// face at the origin and rises to the upper slope `height` metres above it (the textbook's H).
 struct wedge_slope {
   plane_orientation plane_a, plane_b, face, upper_slope;
   double height = 0.0; ///< vertical rise of the line of intersection across the wedge (m)
 };
+
+/// The wedge of a slope whose face rises `face_height` (m) above the point where the line of
+/// intersection daylights, measured straight up the face's dip line through that point to the
+/// crest: the line's rise to the upper slope, the textbook's H, follows (equal to face_height
+/// under a horizontal upper slope, higher under one that rises behind the crest).
+inline wedge_slope wedge_from_face_height(const plane_orientation& plane_a,
+                                          const plane_orientation& plane_b,
+                                          const plane_orientation& face,
+                                          const plane_orientation& upper_slope,
+                                          double face_height) {
+  fdem::detail::require_positive("face_height", face_height);
+  fdem::detail::require(std::isfinite(face.dip) && face.dip > 0.0 && face.dip <= 0.5 * detail::pi,
+                        "face.dip", face.dip, "must be a dip in (0, pi/2] rad");
+  const Eigen::Vector3d na = upward_normal(plane_a), nb = upward_normal(plane_b);
+  const Eigen::Vector3d nu = upward_normal(upper_slope);
+  const Eigen::Vector3d up_face(-std::sin(face.dip_direction) * std::cos(face.dip),
+                                -std::cos(face.dip_direction) * std::cos(face.dip),
+                                std::sin(face.dip));
+  const Eigen::Vector3d crest = up_face * (face_height / std::sin(face.dip));
+  Eigen::Vector3d line = na.cross(nb);
+  fdem::detail::require(line.norm() > 1e-9, "plane_b", line.norm(),
+                        "must not be parallel to plane_a: parallel planes form no wedge");
+  if (line.z() > 0.0) line = -line;
+  const double rate = -nu.dot(line); // upward along the line, toward the upper slope
+  fdem::detail::require(rate > 1e-12, "line of intersection", line.transpose(),
+                        "must plunge more steeply than the upper slope in its own direction: "
+                        "otherwise it never meets the upper slope");
+  const double t = nu.dot(crest) / rate;
+  return {plane_a, plane_b, face, upper_slope, -line.z() * t};
+}
 
 /// The textbook's water: the wedge saturated, pressure zero along the traces of the planes on the
 /// face and the upper slope and greatest, fill * gamma_w H / 2, at the middle of the line of
