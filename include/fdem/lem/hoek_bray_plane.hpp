@@ -54,12 +54,12 @@ struct tension_crack {
   static tension_crack critical() { return {crack_placement::critical, 0.0}; }
 };
 
-/// The textbook's water: with a crack, water stands z_w = fill * z deep in it, pushes the block
-/// out of the face with V = gamma_w z_w^2 / 2 and, entering the plane at the crack's base, falls
-/// linearly to zero where the plane daylights, U = gamma_w z_w A / 2. Without a crack, the plane
-/// carries a triangle of pressure, zero at both ends and head fill * h / 2 at mid-length, h the
-/// height of the plane's exit above the toe: U = gamma_w fill h A / 4 (the slope drained at the
-/// toe and recharged at the exit, fill = 1 saturated).
+/// The textbook's water: with a crack, water stands z_w = fill times the crack's height in it,
+/// pushes the block out of the face with V = gamma_w z_w^2 / 2 and, entering the plane at the
+/// crack's base, falls linearly to zero where the plane daylights, U = gamma_w z_w A / 2. Without
+/// a crack, the plane carries a triangle of pressure, zero at both ends and head fill * h / 2 at
+/// mid-length, h the height of the plane's exit above the toe: U = gamma_w fill h A / 4 (the
+/// textbook's crackless distribution at fill = 1).
 struct plane_failure_water {
   double fill = 0.0;           ///< in [0, 1]
   double unit_weight = 9.81e3; ///< gamma_w (N/m^3)
