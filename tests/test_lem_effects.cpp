@@ -14,6 +14,7 @@
 
 #include <cmath>
 #include <limits>
+#include <random>
 #include <string>
 
 using namespace fdem::lem;
@@ -424,6 +425,13 @@ TEST_CASE("Plane failure's degenerate cases are reported, never a NaN", "[lem]")
   bad = {};
   bad.anchor = {-1.0, 0.0, anchor_mode::active};
   CHECK_THAT(msg(cut, bad), Contains("anchor.force = -1"));
+  // A passive bolt at 80 deg plunge on a 35 deg plane points down the dip: sliding shortens it.
+  bad.anchor = {1e5, 80 * deg, anchor_mode::passive};
+  CHECK_THAT(msg(cut, bad), Contains("passive anchor's component against the sliding") &&
+                                Contains("tension only"));
+  bad.anchor.mode = anchor_mode::active; // active: it simply adds to the driving force
+  CHECK(analyse_plane_failure(cut, rough, gamma_r, bad).sliding.driving_force >
+        analyse_plane_failure(cut, rough, gamma_r, {}).sliding.driving_force);
 }
 
 TEST_CASE("Polygon LEM: the textbook's section gives the textbook's F under every load", "[lem]") {
@@ -721,6 +729,11 @@ TEST_CASE("Wedge: the free body balances, computed another way", "[lem]") {
   CHECK(q.factor_of_safety ==
         Approx(analyse_wedge(asymmetric, plane_a, plane_b, 25e3, pushed).factor_of_safety)
             .epsilon(round_off));
+  // A passive anchor pulling along the line of intersection is refused.
+  wedge_loads along = l;
+  along.anchor = {1e6, r.intersection_trend, r.intersection_plunge, anchor_mode::passive};
+  CHECK_THAT(thrown_message([&] { analyse_wedge(asymmetric, plane_a, plane_b, 25e3, along); }),
+             Contains("passive anchor's component against the sliding"));
   // The anchor solver reaches its target.
   const lem_root need =
       wedge_anchor_force_for_fos(asymmetric, plane_a, plane_b, 25e3, wedge_with(1.0), 1.5);
@@ -838,4 +851,91 @@ TEST_CASE("Wedge: planes that cut off no wedge are refused by name", "[lem]") {
   l.seismic.kv = -1.5;
   CHECK_THAT(thrown_message([&] { analyse_wedge(asymmetric, plane_a, plane_b, 25e3, l); }),
              Contains("seismic.kv = -1.5"));
+}
+
+TEST_CASE("Random inputs: a number or a named refusal, never a NaN", "[lem]") {
+  // 1000 draws per method (plane, polygon, wedge) over wide ranges (including lift-off and
+  // impossible geometry): every call either throws invalid_parameter or returns F >= 0 (+inf only
+  // when not driven, 0 only when lifting off) with a message exactly when not sliding.
+  std::mt19937 rng(20261221);
+  const auto uniform = [&](double lo, double hi) {
+    return std::uniform_real_distribution<double>(lo, hi)(rng);
+  };
+  const auto consistent = [](double f, bool sliding, bool driven, bool lifted,
+                             const std::string& message) {
+    CHECK_FALSE(std::isnan(f));
+    CHECK(f >= 0.0);
+    CHECK(std::isinf(f) == !driven);
+    if (lifted) CHECK(f == 0.0);
+    CHECK(message.empty() == sliding);
+  };
+  int plane_ok = 0, section_ok = 0, wedge_ok = 0;
+  for (int i = 0; i < 1000; ++i) {
+    plane_failure_slope s{uniform(1, 100), uniform(10, 90) * deg, uniform(5, 85) * deg,
+                          uniform(0, 40) * deg};
+    plane_failure_loads l;
+    const int kind = i % 5;
+    l.crack = kind == 0   ? tension_crack::none()
+              : kind == 1 ? tension_crack::behind_crest(uniform(-20, 40))
+              : kind == 2 ? tension_crack::in_upper_slope(uniform(0, 30))
+              : kind == 3 ? tension_crack::in_face(uniform(0, 100))
+                          : tension_crack::critical();
+    l.water.fill = uniform(0, 1);
+    l.seismic = {uniform(0, 1.5), uniform(-0.5, 0.9)};
+    l.anchor = {uniform(0, 5e6), uniform(-60, 80) * deg,
+                i % 2 ? anchor_mode::active : anchor_mode::passive};
+    const joint_strength j{uniform(0, 3e5), uniform(0, 60) * deg};
+    try {
+      const plane_failure_result r = analyse_plane_failure(s, j, gamma_r, l);
+      const sliding_check& c = r.sliding;
+      consistent(c.factor_of_safety, c.status == sliding_status::sliding,
+                 c.status != sliding_status::not_driven, c.status == sliding_status::lifts_off,
+                 c.message);
+      ++plane_ok;
+    } catch (const fdem::invalid_parameter&) {
+    }
+    section_loads sl;
+    if (i % 3) sl.crack_y = uniform(-5, 150);
+    sl.water.kind = i % 4 == 0   ? section_water_kind::dry
+                    : i % 4 == 1 ? section_water_kind::hoek_bray
+                                 : section_water_kind::phreatic;
+    sl.water.fill = l.water.fill;
+    sl.water.surface.points = {
+        {-30, uniform(-5, 60)}, {uniform(0, 50), uniform(-5, 80)}, {300, uniform(-5, 120)}};
+    sl.seismic = l.seismic;
+    sl.anchor = l.anchor;
+    try {
+      const section_result r =
+          analyse_polygon_wedge(section_of(s), {{0, 0}, s.plane_angle}, j, gamma_r, sl);
+      const sliding_check& c = r.sliding;
+      consistent(c.factor_of_safety, c.status == sliding_status::sliding,
+                 c.status != sliding_status::not_driven, c.status == sliding_status::lifts_off,
+                 c.message);
+      ++section_ok;
+    } catch (const fdem::invalid_parameter&) {
+    }
+    const wedge_slope w{{uniform(20, 85) * deg, uniform(0, 360) * deg},
+                        {uniform(20, 85) * deg, uniform(0, 360) * deg},
+                        {uniform(30, 90) * deg, uniform(150, 210) * deg},
+                        {uniform(0, 30) * deg, uniform(0, 360) * deg},
+                        uniform(1, 60)};
+    wedge_loads wl;
+    wl.water.fill = uniform(0, 1);
+    wl.seismic = l.seismic;
+    wl.anchor = {uniform(0, 5e7), uniform(0, 360) * deg, uniform(-60, 80) * deg, l.anchor.mode};
+    try {
+      const wedge_result r = analyse_wedge(w, j, {uniform(0, 3e5), uniform(0, 60) * deg}, 25e3, wl);
+      consistent(r.factor_of_safety,
+                 r.mode == wedge_mode::both_planes || r.mode == wedge_mode::plane_a ||
+                     r.mode == wedge_mode::plane_b,
+                 r.mode != wedge_mode::not_driven, r.mode == wedge_mode::lifts_off, r.message);
+      ++wedge_ok;
+    } catch (const fdem::invalid_parameter&) {
+    }
+  }
+  // Enough draws get through the refusals to mean something (255, 440 and 146 with this seed).
+  INFO("plane " << plane_ok << ", section " << section_ok << ", wedge " << wedge_ok);
+  CHECK(plane_ok > 150);
+  CHECK(section_ok > 150);
+  CHECK(wedge_ok > 100);
 }

@@ -294,6 +294,7 @@ inline wedge_result analyse_wedge(const wedge_slope& slope, const joint_strength
     r.sliding_direction = line;
     const double driving = r.active_force.dot(ri) / line.dot(ri);
     const double passive_share = -passive.dot(ri) / line.dot(ri);
+    detail::require_passive_share(passive_share, scale);
     // Both planes' friction goes in as the share beside cohesion: N' >= 0 is checked above.
     sliding_check c = detail::finish_sliding_check(
         0.0, driving, plane_a.cohesion * r.area_a + plane_b.cohesion * r.area_b, 0.0,

@@ -49,8 +49,18 @@ namespace detail {
 /// Lift-off and driving-force thresholds: round-off of the force sums, relative to their size.
 constexpr double force_round_off = 1e-12;
 
+/// A passive bolt works by the block's motion stretching it: its share of the resistance is its
+/// component against the motion, which must not be negative.
+inline void require_passive_share(double passive_share, double scale) {
+  fdem::detail::require(passive_share >= -force_round_off * scale,
+                        "passive anchor's component against the sliding", passive_share,
+                        "must be >= 0: this bolt points along the motion, which would shorten "
+                        "it; a passive bolt carries tension only (turn it, or make it active)");
+}
+
 inline sliding_check finish_sliding_check(double normal, double driving, double cohesive,
                                           double tan_phi, double passive_share, double scale) {
+  require_passive_share(passive_share, scale);
   sliding_check out;
   out.driving_force = driving;
   const double slack = force_round_off * scale;

@@ -24,7 +24,8 @@ struct seismic_coefficients {
 /// How a bolt's force enters F: `active` (a tensioned anchor: its component along the sliding
 /// direction reduces the driving force, F = (c A + N' tan phi) / (S - T_s)), or `passive` (a
 /// grouted bolt that works only once the block moves: that component adds to the resistance,
-/// F = (c A + N' tan phi + T_s) / S). Its normal component raises N' in both.
+/// F = (c A + N' tan phi + T_s) / S). Its normal component raises N' in both. A passive bolt
+/// with T_s < 0 (pointing along the motion, which would shorten it) is refused.
 enum class anchor_mode { active, passive };
 
 /// A bolt or anchor in a section: tension `force` per metre along strike (N/m; the force of one
