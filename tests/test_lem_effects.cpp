@@ -70,14 +70,7 @@ plane_failure_loads with_crack(const tension_crack& crack, double fill = 0.0, do
 
 // The cut's section as a polygon for the polygon LEM: rock down to z = -20 m and back to 200 m.
 fdem::geometry::polygon section_of(const plane_failure_slope& s) {
-  const double crest = s.height / std::tan(s.face_angle);
-  const double far = 200.0;
-  return {{-20, -20},
-          {far, -20},
-          {far, s.height + (far - crest) * std::tan(s.upper_slope_angle)},
-          {crest, s.height},
-          {0, 0},
-          {-20, 0}};
+  return plane_failure_section(s, 20.0, 200.0);
 }
 
 } // namespace
@@ -437,6 +430,10 @@ TEST_CASE("Plane failure's degenerate cases are reported, never a NaN", "[lem]")
 TEST_CASE("Polygon LEM: the textbook's section gives the textbook's F under every load", "[lem]") {
   const fdem::geometry::polygon section = section_of(cut);
   const sliding_plane plane{{0.0, 0.0}, 35 * deg};
+  // The section: its vertices where the textbook puts them.
+  CHECK(section[3].x() == Approx(30 / std::tan(60 * deg)).epsilon(round_off));
+  CHECK(section[3].y() == 30.0);
+  CHECK(section[2].y() == 30.0);
   // No loads: the existing polygon LEM.
   const section_result plain = analyse_polygon_wedge(section, plane, rough, gamma_r, {});
   CHECK(plain.sliding.factor_of_safety ==
@@ -870,6 +867,17 @@ TEST_CASE("Random inputs: a number or a named refusal, never a NaN", "[lem]") {
     CHECK(message.empty() == sliding);
   };
   int plane_ok = 0, section_ok = 0, wedge_ok = 0;
+  // The polygon LEM sees the draws' sections unvalidated (a plane steeper than the face, an
+  // upper slope steeper than the plane): its own checks must refuse what makes no block.
+  const auto raw_section = [](const plane_failure_slope& s) {
+    const double crest = s.height / std::tan(s.face_angle);
+    return fdem::geometry::polygon{{-20, -20},
+                                   {200, -20},
+                                   {200, s.height + (200 - crest) * std::tan(s.upper_slope_angle)},
+                                   {crest, s.height},
+                                   {0, 0},
+                                   {-20, 0}};
+  };
   for (int i = 0; i < 1000; ++i) {
     plane_failure_slope s{uniform(1, 100), uniform(10, 90) * deg, uniform(5, 85) * deg,
                           uniform(0, 40) * deg};
@@ -906,7 +914,7 @@ TEST_CASE("Random inputs: a number or a named refusal, never a NaN", "[lem]") {
     sl.anchor = l.anchor;
     try {
       const section_result r =
-          analyse_polygon_wedge(section_of(s), {{0, 0}, s.plane_angle}, j, gamma_r, sl);
+          analyse_polygon_wedge(raw_section(s), {{0, 0}, s.plane_angle}, j, gamma_r, sl);
       const sliding_check& c = r.sliding;
       consistent(c.factor_of_safety, c.status == sliding_status::sliding,
                  c.status != sliding_status::not_driven, c.status == sliding_status::lifts_off,
@@ -933,7 +941,7 @@ TEST_CASE("Random inputs: a number or a named refusal, never a NaN", "[lem]") {
     } catch (const fdem::invalid_parameter&) {
     }
   }
-  // Enough draws get through the refusals to mean something (255, 440 and 146 with this seed).
+  // Enough draws get through the refusals to mean something (255, 437 and 146 with this seed).
   INFO("plane " << plane_ok << ", section " << section_ok << ", wedge " << wedge_ok);
   CHECK(plane_ok > 150);
   CHECK(section_ok > 150);

@@ -337,6 +337,23 @@ inline plane_failure_result analyse_plane_failure(const plane_failure_slope& slo
   }
 }
 
+/// The textbook's section as a polygon (counter-clockwise, toe at the origin) for the polygon LEM
+/// or a DEM scene: rock from y = -base_depth (a strip in front of the toe) to `back_y` behind it,
+/// down to z = -base_depth, under the face and the upper slope.
+inline geometry::polygon plane_failure_section(const plane_failure_slope& slope, double base_depth,
+                                               double back_y) {
+  const detail::plane_section p = detail::make_plane_section(slope);
+  fdem::detail::require_positive("base_depth", base_depth);
+  fdem::detail::require(std::isfinite(back_y) && back_y > p.exit_y, "back_y", back_y,
+                        "must lie behind the plane's exit on the upper slope");
+  return {{-base_depth, -base_depth},
+          {back_y, -base_depth},
+          {back_y, detail::ground_z(p, back_y)},
+          {p.crest_y, p.height},
+          {0.0, 0.0},
+          {-base_depth, 0.0}};
+}
+
 /// The textbook's closed-form critical crack (drained, horizontal upper slope, no other loads).
 inline textbook_critical_crack critical_crack_drained(const plane_failure_slope& slope) {
   const detail::plane_section p = detail::make_plane_section(slope);

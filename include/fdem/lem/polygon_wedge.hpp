@@ -215,6 +215,10 @@ inline section_result analyse_polygon_wedge(const geometry::polygon& section,
     w.area = std::abs(geometry::signed_area(w.region));
     detail::measure_base(w, section, tol);
   }
+  fdem::detail::require(w.sliding_length > 0.0 && w.area > 0.0, "wedge.sliding_length",
+                        w.sliding_length,
+                        "must be > 0 with rock above it: the plane passes under no rock of the "
+                        "block (it runs through air, e.g. steeper than the face at its foot)");
   if (geometry::signed_area(w.region) < 0.0) std::reverse(w.region.begin(), w.region.end());
   r.weight = unit_weight * w.area;
 
@@ -235,13 +239,11 @@ inline section_result analyse_polygon_wedge(const geometry::polygon& section,
   }
 
   const section_water& water = loads.water;
-  const double crack_base_z = loads.crack_y ? w.exit.y() : 0.0;
-  const double crack_water = water.fill * r.crack_depth;
-  const double peak_head = 0.5 * water.fill * along.y() * (s_max - s_min);
-  const auto plane_head = [&](const Eigen::Vector2d& x) {
-    const double u = (along.dot(x - plane.point) - s_min) / (s_max - s_min);
-    return loads.crack_y ? crack_water * u : peak_head * (1.0 - std::abs(2.0 * u - 1.0));
-  };
+  const textbook_plane_water textbook =
+      water.kind == section_water_kind::hoek_bray
+          ? make_textbook_plane_water(plane.point + s_min * along, plane.point + s_max * along,
+                                      water.fill, r.crack_depth)
+          : textbook_plane_water{};
   for (std::size_t i = 0, n = w.region.size(); water.kind != section_water_kind::dry && i < n;
        ++i) {
     const Eigen::Vector2d& a = w.region[i];
@@ -259,11 +261,11 @@ inline section_result analyse_polygon_wedge(const geometry::polygon& section,
       const double mid = 0.5 * (s_min + s_max);
       if (!loads.crack_y && (mid - sa) * (mid - sb) < 0.0)
         breaks.insert(breaks.begin() + 1, (mid - sa) / (sb - sa));
-      integral = detail::positive_head_integral(a, b, breaks, plane_head);
+      integral = detail::positive_head_integral(
+          a, b, breaks, [&](const Eigen::Vector2d& x) { return textbook.plane_head(x); });
     } else if (kind == detail::edge_kind::crack) {
-      integral = detail::positive_head_integral(a, b, {0.0, 1.0}, [&](const Eigen::Vector2d& x) {
-        return crack_base_z + crack_water - x.y();
-      });
+      integral = detail::positive_head_integral(
+          a, b, {0.0, 1.0}, [&](const Eigen::Vector2d& x) { return textbook.crack_head(x); });
     }
     const Eigen::Vector2d force = detail::edge_water_force(a, b, water.unit_weight, integral);
     (kind == detail::edge_kind::base    ? r.base_water_force

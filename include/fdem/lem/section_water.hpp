@@ -36,6 +36,52 @@ struct section_water {
   double unit_weight = 9.81e3; ///< gamma_w (N/m^3)
 };
 
+/// Hoek & Bray's plane-failure water as heads (m of water), one description for the DEM and the
+/// LEM alike. The sliding surface runs from its daylight point `foot` up to `top` (the crack's
+/// base, or the plane's exit without a crack). With a crack holding z_w of water, the head on the
+/// plane falls linearly from z_w at `top` to zero at `foot` and the crack is hydrostatic up to
+/// that level; without a crack the head is zero at both ends and `peak_head` at mid-length.
+struct textbook_plane_water {
+  Eigen::Vector2d foot = Eigen::Vector2d::Zero();
+  Eigen::Vector2d top = Eigen::Vector2d::Zero();
+  bool has_crack = false;
+  double crack_water_depth = 0.0; ///< z_w (m), with a crack
+  double peak_head = 0.0;         ///< the mid-length head (m), without one
+
+  /// Head at the point of the sliding surface nearest `x`; 0 beyond its ends.
+  double plane_head(const Eigen::Vector2d& x) const {
+    const Eigen::Vector2d span = top - foot;
+    double u = (x - foot).dot(span) / span.squaredNorm();
+    if (!(u >= -1e-9 && u <= 1.0 + 1e-9)) return 0.0; // round-off at the ends stays on the plane
+    u = std::clamp(u, 0.0, 1.0);
+    return has_crack ? crack_water_depth * u : peak_head * (1.0 - std::abs(2.0 * u - 1.0));
+  }
+  /// Head in the crack at height x.z: the water level less x.z, negative above the water.
+  double crack_head(const Eigen::Vector2d& x) const {
+    return has_crack ? top.y() + crack_water_depth - x.y() : 0.0;
+  }
+};
+
+/// The textbook's water at `fill` (in [0, 1]) on a sliding surface from `foot` up to `top`, under
+/// a crack of height `crack_height` (m) above `top` (z_w = fill times it), or without a crack
+/// when crack_height is 0 (peak head fill times half the rise from foot to top).
+inline textbook_plane_water make_textbook_plane_water(const Eigen::Vector2d& foot,
+                                                      const Eigen::Vector2d& top, double fill,
+                                                      double crack_height) {
+  fdem::detail::require(foot.allFinite() && top.allFinite() && top.y() > foot.y(), "top",
+                        top.transpose(),
+                        "must be finite and above foot: the sliding surface rises into the slope");
+  fdem::detail::require_non_negative("crack_height", crack_height);
+  detail::require_water(fill, 1.0);
+  textbook_plane_water w;
+  w.foot = foot;
+  w.top = top;
+  w.has_crack = crack_height > 0.0;
+  w.crack_water_depth = fill * crack_height;
+  w.peak_head = w.has_crack ? 0.0 : 0.5 * fill * (top.y() - foot.y());
+  return w;
+}
+
 namespace detail {
 
 inline void require_phreatic(const phreatic_surface& s) {
