@@ -464,6 +464,19 @@ TEST_CASE("Polygon LEM: the textbook's section gives the textbook's F under ever
       CHECK(p.sliding.factor_of_safety == Approx(hb.sliding.factor_of_safety).epsilon(round_off));
     }
   }
+  // The heads a DEM scene would read: z_w at the crack's base, zero at the toe, linear between;
+  // in the crack, hydrostatic up to z_w above its base; without a crack, the mid-length peak.
+  const textbook_plane_water tw =
+      make_textbook_plane_water({0, 0}, {20 * std::cos(35 * deg), 20 * std::sin(35 * deg)}, 0.5, 8);
+  CHECK(tw.plane_head(tw.top) == Approx(4.0).epsilon(round_off));
+  CHECK(tw.plane_head(tw.foot) == 0.0);
+  CHECK(tw.plane_head(0.25 * tw.top) == Approx(1.0).epsilon(round_off));
+  CHECK(tw.plane_head(1.5 * tw.top) == 0.0);
+  CHECK(tw.crack_head(tw.top + Eigen::Vector2d(0, 1)) == Approx(3.0).epsilon(round_off));
+  const textbook_plane_water none = make_textbook_plane_water({0, 0}, tw.top, 1.0, 0.0);
+  CHECK(none.plane_head(0.5 * tw.top) == Approx(0.5 * tw.top.y()).epsilon(round_off));
+  CHECK(none.plane_head(0.25 * tw.top) == Approx(0.25 * tw.top.y()).epsilon(round_off));
+  CHECK(none.crack_head(tw.top) == 0.0);
   // Without a crack, the textbook's mid-length triangle.
   section_loads wet;
   wet.water.kind = section_water_kind::hoek_bray;
