@@ -326,11 +326,8 @@ inline wedge_result analyse_wedge(const wedge_slope& slope, const joint_strength
   r.mode = wedge_mode::lifts_off;
   r.factor_of_safety = 0.0;
   std::ostringstream os;
-  os << "the wedge lifts off both planes: the loads pull it away from plane a and plane b "
-        "(normal forces "
-     << na_both << " and " << nb_both
-     << " N on both, and neither alone "
-        "holds it); F = 0";
+  os << "the wedge lifts off both planes: on both, the normal forces would be " << na_both
+     << " N on plane a and " << nb_both << " N on plane b, and neither plane alone holds it; F = 0";
   r.message = os.str();
   return r;
 }
