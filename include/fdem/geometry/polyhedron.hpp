@@ -5,6 +5,7 @@
 #include "fdem/geometry/polygon.hpp"
 
 #include <Eigen/Core>
+#include <Eigen/Geometry> // cross()
 #include <Eigen/LU>
 
 #include <algorithm>

@@ -15,7 +15,7 @@
 #include "fdem/rockmass/domain.hpp"
 #include "fdem/rockmass/generate.hpp"
 #include "fdem/rockmass/joint_set.hpp"
-#include "fdem/scene/scene.hpp"
+#include "fdem/rockmass/persistence.hpp"
 
 #include <Eigen/LU>
 

@@ -11,36 +11,20 @@
 #include "fdem/integrate/relax.hpp"
 #include "fdem/rockmass/joint_set.hpp"
 #include "fdem/rockmass/material.hpp"
+#include "fdem/rockmass/persistence.hpp"
 #include "fdem/scene/slope_geometry.hpp"
 
 #include <Eigen/Core>
 
 #include <cmath>
-#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
 
 namespace fdem {
 
-/// How much of each plane of a set is open joint: traces of `trace_length` along the plane's
-/// dip line alternate with rock bridges of intact rock (the scene's `intact_rock`), so that a
-/// fraction `fraction` of the plane is open. `fraction` 1 is a persistent (through-going) set.
-struct persistence_spec {
-  enum layout_type { regular, random };
-  double fraction = 1.0;      ///< open fraction of each plane, (0, 1]
-  double trace_length = 10.0; ///< [m] length of one open trace along the dip line (fraction < 1)
-  layout_type layout = regular;
-  /// regular: shift of the trace pattern from one plane to the next, as a fraction of the
-  /// period trace / fraction (0.5 staggers the traces as bricks are laid)
-  double stagger = 0.5;
-  std::uint64_t seed = 1; ///< random: seed of the trace positions (each plane its own stream)
-
-  bool persistent() const { return fraction >= 1.0; }
-};
-
-/// One joint set of a scene. Angles in radians in the MODEL.md frame (dip direction: azimuth of
-/// steepest descent from +x toward +y; dip from the horizontal).
+/// One joint set of a scene. Angles in radians in the docs/MODEL.md frame (dip direction: azimuth
+/// of steepest descent from +x toward +y; dip from the horizontal).
 struct scene_joint_set {
   std::string name = "set";
   double dip = 0.0;           ///< [rad], [0, pi/2]
