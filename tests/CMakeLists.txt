@@ -61,7 +61,7 @@ fdem_add_test(test_bad_input test_bad_input.cpp)
 fdem_add_test(test_strength test_strength.cpp)
 fdem_add_test(test_plane_strain_vs_3d test_plane_strain_vs_3d.cpp)
 fdem_add_test(test_determinism test_determinism.cpp)
-fdem_add_test(test_slope COST 166 test_slope.cpp) # "march refinement ...": 166 s under ci (session 4)
+fdem_add_test(test_slope COST 166 test_slope.cpp) # "march refinement ...": 166 s under ci (2026-12-19)
 fdem_add_test(test_factor_of_safety test_factor_of_safety.cpp)
 fdem_add_test(test_fuzz_geometry test_fuzz_geometry.cpp)
 fdem_add_test(test_checkpoint test_checkpoint.cpp)
@@ -142,6 +142,16 @@ add_test(NAME vtk_read_with_vtk
           ${CMAKE_CURRENT_BINARY_DIR}/vtk_cases)
 set_tests_properties(vtk_write_cases PROPERTIES FIXTURES_SETUP fdem_vtk_cases TIMEOUT 300)
 set_tests_properties(vtk_read_with_vtk PROPERTIES FIXTURES_REQUIRED fdem_vtk_cases TIMEOUT 300)
+
+# ---- the headers' layers and the umbrella header ----------------------------------------------
+# check_headers.py reads the layer order from docs/ARCHITECTURE.md ("## Layers": a header includes
+# only its own folder and the layers below it) and the opt-in headers from fdem/fdem.hpp's
+# leading comment (every other header must be in the umbrella).
+foreach(_check layers umbrella)
+  add_test(NAME headers.${_check}
+    COMMAND ${_fdem_python_vtk} ${CMAKE_CURRENT_SOURCE_DIR}/headers/check_headers.py
+            ${PROJECT_SOURCE_DIR} ${_check})
+endforeach()
 
 # ---- downstream consumers ----------------------------------------------------------------------
 # Both configure, build and run tests/downstream against this fdem: once through an install of

@@ -1,23 +1,34 @@
-// Umbrella header: includes every public fdem header. Append new public headers to the list below
-// (clang-format keeps it sorted).
+// Umbrella header: includes every public fdem header but the opt-in ones, which need a library
+// fdem itself does not require; include those by name and link what they need:
+//   toml++ (tomlplusplus::tomlplusplus): fdem/io/toml_reader.hpp, fdem/io/scene_file.hpp,
+//     fdem/io/tilt_file.hpp, fdem/io/uncertainty_file.hpp;
+//   MPI (fdem::mpi, -DFDEM_USE_MPI=ON): fdem/sweep/mpi_runner.hpp.
+// A new header goes into the list below (clang-format keeps it sorted) or, with what it needs,
+// into the opt-in list above; the test headers.umbrella checks that each is in one of the two.
 #pragma once
 
 // public headers
 #include "fdem/blocks/block_shape.hpp"
 #include "fdem/blocks/space.hpp"
 #include "fdem/contact/detect.hpp"
+#include "fdem/contact/force_kernel.hpp"
+#include "fdem/contact/lanes.hpp"
 #include "fdem/contact/lump_rule.hpp"
 #include "fdem/contact/patch.hpp"
 #include "fdem/damping/adaptive_damping.hpp"
 #include "fdem/damping/damping_policy.hpp"
 #include "fdem/detail/require.hpp"
 #include "fdem/excavation/procedure.hpp"
+#include "fdem/excavation/scene_plan.hpp"
+#include "fdem/excavation/scene_search.hpp"
 #include "fdem/excavation/staged.hpp"
 #include "fdem/geometry/polygon.hpp"
 #include "fdem/geometry/polyhedron.hpp"
+#include "fdem/integrate/density_scaling.hpp"
 #include "fdem/integrate/dynamic_relaxation.hpp"
 #include "fdem/integrate/observers.hpp"
 #include "fdem/integrate/relax.hpp"
+#include "fdem/integrate/tilt.hpp"
 #include "fdem/io/atomic_file.hpp"
 #include "fdem/io/checkpoint_file.hpp"
 #include "fdem/io/file_lock.hpp"
@@ -30,14 +41,27 @@
 #include "fdem/model/model.hpp"
 #include "fdem/parallel/openmp.hpp"
 #include "fdem/parallel/run_across.hpp"
+#include "fdem/rockmass/cut.hpp"
 #include "fdem/rockmass/domain.hpp"
 #include "fdem/rockmass/generate.hpp"
 #include "fdem/rockmass/joint_set.hpp"
 #include "fdem/rockmass/material.hpp"
+#include "fdem/rockmass/persistence.hpp"
+#include "fdem/scene/build.hpp"
+#include "fdem/scene/presets.hpp"
+#include "fdem/scene/resolve.hpp"
+#include "fdem/scene/scene.hpp"
 #include "fdem/scene/slope.hpp"
+#include "fdem/scene/slope_geometry.hpp"
+#include "fdem/scene/tilt_table.hpp"
 #include "fdem/stability/factor_of_safety.hpp"
+#include "fdem/stochastic/distribution.hpp"
+#include "fdem/stochastic/fragility.hpp"
+#include "fdem/stochastic/random.hpp"
+#include "fdem/stochastic/uncertainty.hpp"
 #include "fdem/sweep/point.hpp"
 #include "fdem/sweep/progress.hpp"
 #include "fdem/sweep/result_file.hpp"
+#include "fdem/sweep/shard.hpp"
 #include "fdem/sweep/sweep.hpp"
 #include "fdem/version.hpp"
