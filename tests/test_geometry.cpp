@@ -153,6 +153,38 @@ TEST_CASE("polygon convexity: a turn angle for given polygons, a dent depth for 
   CHECK_FALSE(is_convex_ccw(near_end, r / 2));
 }
 
+TEST_CASE("polygon simplicity: the first crossing, touching or repeated vertex, edge by edge",
+          "[geometry]") {
+  using fdem::geometry::first_simplicity_defect;
+  using fdem::geometry::polygon;
+  using defect = fdem::geometry::simplicity_defect;
+  // Integer coordinates: every cross product is exact, so each verdict is the exact one.
+  CHECK_FALSE(first_simplicity_defect(polygon{{0, 0}, {10, 0}, {10, 10}, {0, 10}}));
+  // A non-convex (benched) section is simple; its closing edge is adjacent to edge 0.
+  CHECK_FALSE(
+      first_simplicity_defect(polygon{{0, 0}, {20, 0}, {20, 20}, {10, 20}, {10, 10}, {0, 10}}));
+  // The bow tie: edges 0 and 2 cross at (5, 5).
+  const auto bow = first_simplicity_defect(polygon{{0, 0}, {10, 10}, {10, 0}, {0, 10}});
+  REQUIRE(bow);
+  CHECK(bow->kind == defect::crossing);
+  CHECK((bow->i == 0 && bow->j == 2));
+  // Vertex 4 lies on edge 1 ((10, 0)-(10, 10)): edges 1 and 3, 1 and 4 touch; 1 and 3 first.
+  const auto touch = first_simplicity_defect(polygon{{0, 0}, {10, 0}, {10, 10}, {5, 10}, {10, 5}});
+  REQUIRE(touch);
+  CHECK(touch->kind == defect::touching);
+  CHECK((touch->i == 1 && touch->j == 3));
+  // A repeated vertex: edge 1 has zero length; reported as such, not as edges 0 and 2 touching.
+  const auto rep = first_simplicity_defect(polygon{{0, 0}, {10, 0}, {10, 0}, {10, 10}, {0, 10}});
+  REQUIRE(rep);
+  CHECK(rep->kind == defect::repeated_vertex);
+  CHECK(rep->i == 1);
+  // The closing edge too (the last vertex repeats the first).
+  const auto closing = first_simplicity_defect(polygon{{0, 0}, {10, 0}, {10, 10}, {0, 0}});
+  REQUIRE(closing);
+  CHECK(closing->kind == defect::repeated_vertex);
+  CHECK(closing->i == 3);
+}
+
 TEST_CASE("polyhedron mass properties: cube, box, oblique parallelepiped", "[geometry]") {
   const std::array<vec3, 3> axes{vec3::UnitX(), vec3::UnitY(), vec3::UnitZ()};
   SECTION("cube of side L: V = L^3, I = m L^2/6") {

@@ -1,10 +1,14 @@
-// Convex polygons in a plane: area, centroid, second moments and clipping. Used for 2D blocks,
-// for the faces of 3D blocks projected into their plane, and for contact patches.
+// Polygons in a plane: area, centroid, second moments, clipping (convex ones), point containment
+// and the simplicity check. Used for 2D blocks, for the faces of 3D blocks projected into their
+// plane, for contact patches and for the sections and regions a scene draws.
 #pragma once
 
 #include <Eigen/Core>
 
+#include <algorithm>
 #include <cmath>
+#include <cstddef>
+#include <optional>
 #include <vector>
 
 namespace fdem::geometry {
@@ -135,6 +139,56 @@ inline bool contains(const polygon& p, const vec2& x, double tol = 1e-12) {
       inside = !inside;
   }
   return inside;
+}
+
+/// How two closed segments [a, b] and [c, d] meet.
+enum class segment_contact { none, crossing, touching };
+
+/// crossing: each segment's ends lie strictly on both sides of the other's line; touching: an end
+/// of one lies on the other (collinear overlaps included); none otherwise. Exact in the sign of
+/// each cross product.
+inline segment_contact segments_meet(const vec2& a, const vec2& b, const vec2& c, const vec2& d) {
+  auto cross = [](const vec2& u, const vec2& v) { return u.x() * v.y() - u.y() * v.x(); };
+  const double d1 = cross(b - a, c - a), d2 = cross(b - a, d - a);
+  const double d3 = cross(d - c, a - c), d4 = cross(d - c, b - c);
+  if (((d1 > 0 && d2 < 0) || (d1 < 0 && d2 > 0)) && ((d3 > 0 && d4 < 0) || (d3 < 0 && d4 > 0)))
+    return segment_contact::crossing;
+  auto on = [](const vec2& p, const vec2& q, const vec2& r, double cr) {
+    return cr == 0 && std::min(p.x(), q.x()) <= r.x() && r.x() <= std::max(p.x(), q.x()) &&
+           std::min(p.y(), q.y()) <= r.y() && r.y() <= std::max(p.y(), q.y());
+  };
+  return on(a, b, c, d1) || on(a, b, d, d2) || on(c, d, a, d3) || on(c, d, b, d4)
+             ? segment_contact::touching
+             : segment_contact::none;
+}
+
+/// What keeps a polygon from being simple. Edge i runs from vertex i to vertex i + 1 (0-based).
+struct simplicity_defect {
+  enum kind_type { repeated_vertex, crossing, touching };
+  kind_type kind;
+  std::size_t i; ///< repeated_vertex: the zero-length edge; else the first of the two edges
+  std::size_t j; ///< the second edge (i < j, not adjacent); repeated_vertex: i
+};
+
+/// The first defect: the first zero-length edge (a repeated vertex, which would otherwise show
+/// as its neighbours touching), else the first pair of edges i < j, not adjacent, that meet, in
+/// order of i then j. Nothing when `p` is simple. O(n^2).
+inline std::optional<simplicity_defect> first_simplicity_defect(const polygon& p) {
+  const std::size_t n = p.size();
+  for (std::size_t i = 0; i < n; ++i)
+    if (!((p[(i + 1) % n] - p[i]).norm() > 0))
+      return simplicity_defect{simplicity_defect::repeated_vertex, i, i};
+  for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t j = i + 2; j < n; ++j) {
+      if (i == 0 && j == n - 1) continue; // adjacent through the closing edge
+      const auto meet = segments_meet(p[i], p[(i + 1) % n], p[j], p[(j + 1) % n]);
+      if (meet != segment_contact::none)
+        return simplicity_defect{meet == segment_contact::crossing ? simplicity_defect::crossing
+                                                                   : simplicity_defect::touching,
+                                 i, j};
+    }
+  }
+  return std::nullopt;
 }
 
 /// True when the polygon is convex and counter-clockwise: no turn to the right by more than an

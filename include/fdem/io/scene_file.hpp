@@ -149,22 +149,19 @@ inline geometry::polygon read_polygon(toml_table_reader& r, const char* key) {
   geometry::polygon p;
   for (const auto& [a, b] : r.points(key, 3, 10000))
     p.emplace_back(a, b);
-  // Simple and counter-clockwise: no two non-adjacent edges cross, positive signed area.
-  const std::size_t n = p.size();
-  auto cross = [](const geometry::vec2& o, const geometry::vec2& a, const geometry::vec2& b) {
-    return (a - o).x() * (b - o).y() - (a - o).y() * (b - o).x();
-  };
-  for (std::size_t i = 0; i < n; ++i)
-    for (std::size_t j = i + 1; j < n; ++j) {
-      if (j == i + 1 || (i == 0 && j == n - 1)) continue;
-      const auto &a = p[i], &b = p[(i + 1) % n], &c = p[j], &d = p[(j + 1) % n];
-      const double d1 = cross(a, b, c), d2 = cross(a, b, d), d3 = cross(c, d, a),
-                   d4 = cross(c, d, b);
-      if (((d1 > 0 && d2 < 0) || (d1 < 0 && d2 > 0)) && ((d3 > 0 && d4 < 0) || (d3 < 0 && d4 > 0)))
-        r.fail(r.node_of(key), key,
-               "edges " + std::to_string(i + 1) + " and " + std::to_string(j + 1) +
-                   " cross: the polygon must be simple");
-    }
+  // Simple and counter-clockwise; edges and points numbered from 1, as a reader counts them in
+  // the file (edge k runs from point k to point k + 1).
+  if (const auto d = geometry::first_simplicity_defect(p)) {
+    const std::size_t n = p.size();
+    if (d->kind == geometry::simplicity_defect::repeated_vertex)
+      r.fail(r.node_of(key), key,
+             "points " + std::to_string(d->i + 1) + " and " + std::to_string((d->i + 1) % n + 1) +
+                 " are the same point: an edge of zero length");
+    r.fail(r.node_of(key), key,
+           "edges " + std::to_string(d->i + 1) + " and " + std::to_string(d->j + 1) +
+               (d->kind == geometry::simplicity_defect::crossing ? " cross" : " touch") +
+               ": the polygon must be simple");
+  }
   if (!(geometry::signed_area(p) > 0))
     r.fail(r.node_of(key), key,
            "must be listed counter-clockwise in (y, z) with a positive area (it has " +

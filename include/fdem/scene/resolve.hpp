@@ -37,24 +37,6 @@ inline void validate_material(const joint_material& m, const std::string& field)
   }
 }
 
-/// Whether two closed segments [a, b] and [c, d] cross or touch.
-inline bool segments_meet(const geometry::vec2& a, const geometry::vec2& b, const geometry::vec2& c,
-                          const geometry::vec2& d) {
-  auto cross = [](const geometry::vec2& u, const geometry::vec2& v) {
-    return u.x() * v.y() - u.y() * v.x();
-  };
-  const double d1 = cross(b - a, c - a), d2 = cross(b - a, d - a);
-  const double d3 = cross(d - c, a - c), d4 = cross(d - c, b - c);
-  if (((d1 > 0 && d2 < 0) || (d1 < 0 && d2 > 0)) && ((d3 > 0 && d4 < 0) || (d3 < 0 && d4 > 0)))
-    return true;
-  auto on = [&](const geometry::vec2& p, const geometry::vec2& q, const geometry::vec2& r,
-                double cr) {
-    return cr == 0 && std::min(p.x(), q.x()) <= r.x() && r.x() <= std::max(p.x(), q.x()) &&
-           std::min(p.y(), q.y()) <= r.y() && r.y() <= std::max(p.y(), q.y());
-  };
-  return on(a, b, c, d1) || on(a, b, d, d2) || on(c, d, a, d3) || on(c, d, b, d4);
-}
-
 /// Throws unless `p` is a simple polygon with finite vertices and non-zero area, counter-clockwise
 /// when `ccw`.
 inline void validate_polygon(const geometry::polygon& p, const std::string& field, bool ccw) {
@@ -68,17 +50,12 @@ inline void validate_polygon(const geometry::polygon& p, const std::string& fiel
   require_field(ccw ? a > 0 : a != 0, field + " signed area [m^2]", a,
                 ccw ? "must be > 0 (vertices counter-clockwise in (y, z), not all on a line)"
                     : "must not be 0 (vertices all on a line)");
-  const std::size_t n = p.size();
-  for (std::size_t i = 0; i < n; ++i) {
-    require_field((p[(i + 1) % n] - p[i]).norm() > 0,
-                  field + " edge " + std::to_string(i) + " length [m]", 0,
-                  "must be > 0 (a repeated vertex)");
-    for (std::size_t j = i + 2; j < n; ++j) {
-      if (i == 0 && j == n - 1) continue; // adjacent through the closing edge
-      require_field(!segments_meet(p[i], p[(i + 1) % n], p[j], p[(j + 1) % n]),
-                    field + " edges " + std::to_string(i) + " and " + std::to_string(j), "cross",
-                    "must not meet: the polygon must be simple");
-    }
+  if (const auto d = geometry::first_simplicity_defect(p)) {
+    if (d->kind == geometry::simplicity_defect::repeated_vertex)
+      require_field(false, field + " edge " + std::to_string(d->i) + " length [m]", 0,
+                    "must be > 0 (a repeated vertex)");
+    require_field(false, field + " edges " + std::to_string(d->i) + " and " + std::to_string(d->j),
+                  "cross", "must not meet: the polygon must be simple");
   }
 }
 
