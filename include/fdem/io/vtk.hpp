@@ -128,6 +128,28 @@ inline void points_and_cells(vtk_document& doc, const std::vector<double>& xyz, 
   doc.array("offsets", 1, offsets);
 }
 
+/// The vertices a blocks or faces file lists, each with its block's rigid motion there: the
+/// Points, the connectivity (every vertex once, in order) and the point data displacement_m.
+template <class T> struct block_vertex_list {
+  std::vector<double> xyz;
+  std::vector<T> displacement;
+  std::vector<std::int64_t> conn;
+
+  std::int64_t count() const { return static_cast<std::int64_t>(xyz.size() / 3); }
+  /// Appends the vertex `p` (block frame) of block `b`.
+  template <class Space, class P> void add(const model<Space, T>& m, int b, const P& p) {
+    conn.push_back(count());
+    push3(xyz, to_world(p));
+    push3(displacement, to_world(m.point_displacement(b, p)));
+  }
+  /// The PointData element: displacement_m, the default vector.
+  void write_point_data(vtk_document& doc) const {
+    doc.open("PointData", " Vectors=\"displacement_m\"");
+    doc.array("displacement_m", 3, displacement);
+    doc.close();
+  }
+};
+
 /// The distinct vertices of a 3D block (faces share corners; merged within 1e-9 of its size) and
 /// each face's loop as indices into them.
 struct block_vertices {
@@ -190,22 +212,15 @@ std::string blocks_vtu(const model<Space, T>& m, const vtk_options& opt = {},
   opt.validate();
   constexpr bool is3d = Space::dim == 3;
   const std::vector<int> blocks = detail::shown_blocks(m, opt);
-  std::vector<double> xyz;
-  std::vector<T> vertex_u;
-  std::vector<std::int64_t> conn, offsets, faces, face_offsets;
+  detail::block_vertex_list<T> vertices;
+  std::vector<std::int64_t> offsets, faces, face_offsets;
   std::vector<std::uint8_t> types;
   for (int b : blocks) {
-    auto add_point = [&](const auto& p) {
-      detail::push3(xyz, detail::to_world(p));
-      detail::push3(vertex_u, detail::to_world(m.point_displacement(b, p)));
-    };
     if constexpr (is3d) {
       const auto bv = detail::distinct_vertices(m.shape(b).body);
-      const auto first = static_cast<std::int64_t>(xyz.size() / 3);
-      for (const auto& p : bv.points) {
-        conn.push_back(static_cast<std::int64_t>(xyz.size() / 3));
-        add_point(p);
-      }
+      const auto first = vertices.count();
+      for (const auto& p : bv.points)
+        vertices.add(m, b, p);
       faces.push_back(static_cast<std::int64_t>(bv.faces.size()));
       for (const auto& f : bv.faces) {
         faces.push_back(static_cast<std::int64_t>(f.size()));
@@ -215,13 +230,11 @@ std::string blocks_vtu(const model<Space, T>& m, const vtk_options& opt = {},
       face_offsets.push_back(static_cast<std::int64_t>(faces.size()));
       types.push_back(42);
     } else {
-      for (const auto& p : m.shape(b).outline) {
-        conn.push_back(static_cast<std::int64_t>(xyz.size() / 3));
-        add_point(p);
-      }
+      for (const auto& p : m.shape(b).outline)
+        vertices.add(m, b, p);
       types.push_back(7);
     }
-    offsets.push_back(static_cast<std::int64_t>(conn.size()));
+    offsets.push_back(static_cast<std::int64_t>(vertices.conn.size()));
   }
 
   std::vector<std::int32_t> id, state, dofs, sets;
@@ -251,11 +264,9 @@ std::string blocks_vtu(const model<Space, T>& m, const vtk_options& opt = {},
   }
 
   auto doc = detail::begin_piece("UnstructuredGrid", m, opt, stage,
-                                 " NumberOfPoints=\"" + std::to_string(xyz.size() / 3) +
+                                 " NumberOfPoints=\"" + std::to_string(vertices.count()) +
                                      "\" NumberOfCells=\"" + std::to_string(blocks.size()) + "\"");
-  doc.open("PointData", " Vectors=\"displacement_m\"");
-  doc.array("displacement_m", 3, vertex_u);
-  doc.close();
+  vertices.write_point_data(doc);
   doc.open("CellData", " Scalars=\"block_id\" Vectors=\"displacement_m\"");
   doc.array("block_id", 1, id);
   doc.array("state", 1, state);
@@ -268,7 +279,7 @@ std::string blocks_vtu(const model<Space, T>& m, const vtk_options& opt = {},
   doc.array(is3d ? "volume_m3" : "area_m2", 1, measure);
   doc.array("joint_sets", 1, sets);
   doc.close();
-  detail::points_and_cells(doc, xyz, "Cells", conn, offsets);
+  detail::points_and_cells(doc, vertices.xyz, "Cells", vertices.conn, offsets);
   doc.array("types", 1, types);
   if constexpr (is3d) {
     doc.array("faces", 1, faces);
@@ -357,30 +368,24 @@ std::string faces_vtp(const model<Space, T>& m, const vtk_options& opt = {},
                       const vtk_stage_info& stage = {}) {
   opt.validate();
   constexpr bool is3d = Space::dim == 3;
-  std::vector<double> xyz;
-  std::vector<T> disp;
-  std::vector<std::int64_t> conn, offsets;
+  detail::block_vertex_list<T> vertices;
+  std::vector<std::int64_t> offsets;
   std::vector<std::int32_t> id, set;
   for (int b : detail::shown_blocks(m, opt)) {
-    auto add_point = [&](const auto& p) {
-      conn.push_back(static_cast<std::int64_t>(xyz.size() / 3));
-      detail::push3(xyz, detail::to_world(p));
-      detail::push3(disp, detail::to_world(m.point_displacement(b, p)));
-    };
     if constexpr (is3d) {
       for (const auto& f : m.shape(b).body.faces) {
         for (const auto& p : f.loop)
-          add_point(p);
-        offsets.push_back(static_cast<std::int64_t>(conn.size()));
+          vertices.add(m, b, p);
+        offsets.push_back(static_cast<std::int64_t>(vertices.conn.size()));
         id.push_back(b);
         set.push_back(f.tag);
       }
     } else {
       const auto& s = m.shape(b);
       for (std::size_t e = 0; e < s.outline.size(); ++e) {
-        add_point(s.outline[e]);
-        add_point(s.outline[(e + 1) % s.outline.size()]);
-        offsets.push_back(static_cast<std::int64_t>(conn.size()));
+        vertices.add(m, b, s.outline[e]);
+        vertices.add(m, b, s.outline[(e + 1) % s.outline.size()]);
+        offsets.push_back(static_cast<std::int64_t>(vertices.conn.size()));
         id.push_back(b);
         set.push_back(s.edge_tag[e]);
       }
@@ -389,17 +394,15 @@ std::string faces_vtp(const model<Space, T>& m, const vtk_options& opt = {},
   const std::string cells = std::to_string(id.size());
   auto doc = detail::begin_piece(
       "PolyData", m, opt, stage,
-      " NumberOfPoints=\"" + std::to_string(xyz.size() / 3) +
+      " NumberOfPoints=\"" + std::to_string(vertices.count()) +
           "\" NumberOfVerts=\"0\" NumberOfLines=\"" + (is3d ? "0" : cells) +
           "\" NumberOfStrips=\"0\" NumberOfPolys=\"" + (is3d ? cells : "0") + "\"");
-  doc.open("PointData", " Vectors=\"displacement_m\"");
-  doc.array("displacement_m", 3, disp);
-  doc.close();
+  vertices.write_point_data(doc);
   doc.open("CellData", " Scalars=\"joint_set\"");
   doc.array("block_id", 1, id);
   doc.array("joint_set", 1, set);
   doc.close();
-  detail::points_and_cells(doc, xyz, is3d ? "Polys" : "Lines", conn, offsets);
+  detail::points_and_cells(doc, vertices.xyz, is3d ? "Polys" : "Lines", vertices.conn, offsets);
   return doc.finish();
 }
 
