@@ -30,9 +30,8 @@ int main(int argc, char** argv) try {
         &intact_tensile, example::non_negative("MPa")},
        {"--theta", "comma-separated joint inclinations [deg] (default 50,55,...,80)", &thetas_text,
         example::number_list(example::number_in(0, 90, true, true, "deg"))},
-       {"--parallel", example::parallel_help(), &parallel_mode,
-        example::one_of({"auto", "across", "inside"})},
-       {"--damping", example::damping_help(), &damping, example::one_of({"local", "adaptive"})}});
+       example::parallel_option(&parallel_mode),
+       example::damping_option(&damping)});
   example::apply_threads(opt);
   example::dem_settings d;
   d.adaptive_damping = damping == "adaptive";
@@ -44,12 +43,7 @@ int main(int argc, char** argv) try {
   const auto j = example::joint(example::number("--cohesion", cohesion));
   std::vector<double> thetas =
       opt.quick ? std::vector<double>{60, 70, 80} : std::vector<double>{50, 55, 60, 65, 70, 75, 80};
-  if (!thetas_text.empty()) {
-    thetas.clear();
-    std::stringstream ss(thetas_text);
-    for (std::string t; std::getline(ss, t, ',');)
-      thetas.push_back(example::number("--theta", t));
-  }
+  if (!thetas_text.empty()) thetas = example::numbers("--theta", thetas_text);
   const double alpha = deg(45);
   const auto st = example::strength(j);
 

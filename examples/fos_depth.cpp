@@ -115,8 +115,7 @@ int main(int argc, char** argv) try {
         "yes|no: one set also on a lattice shifted to put a set-1 plane through each cut's toe, "
         "column fos_dem_toe (default yes)",
         &toe_text, example::one_of({"yes", "no"})},
-       {"--parallel", example::parallel_help(), &parallel_mode,
-        example::one_of({"auto", "across", "inside"})}});
+       example::parallel_option(&parallel_mode)});
   example::apply_threads(opt);
   const double step =
       step_text.empty() ? (opt.quick ? 8.0 : 4.0) : example::number("--step", step_text);
@@ -134,18 +133,11 @@ int main(int argc, char** argv) try {
   const bool cut_tensile = yes_no("--reduce-tensile", reduce_tensile);
   const bool cut_intact = yes_no("--reduce-intact", reduce_intact);
   const bool toe = yes_no("--toe", toe_text);
-  auto list = [](const std::string& text, const std::string& name) {
-    std::vector<double> v;
-    std::stringstream ss(text);
-    for (std::string t; std::getline(ss, t, ',');)
-      v.push_back(example::number(name, t));
-    return v;
-  };
   std::vector<double> thetas =
       opt.quick ? std::vector<double>{65} : std::vector<double>{60, 65, 70, 75};
-  if (!thetas_text.empty()) thetas = list(thetas_text, "--theta");
+  if (!thetas_text.empty()) thetas = example::numbers("--theta", thetas_text);
   std::vector<int> set_counts;
-  for (const double s : list(sets_text, "--sets")) {
+  for (const double s : example::numbers("--sets", sets_text)) {
     detail::require(s == 1 || s == 3, "--sets entry", s, "must be 1 or 3");
     set_counts.push_back(static_cast<int>(s));
   }

@@ -24,9 +24,8 @@ int main(int argc, char** argv) try {
         &step, example::positive("m")},
        {"--theta", "comma-separated joint inclinations [deg] (default 60,65,70,75)", &thetas_text,
         example::number_list(example::number_in(0, 90, true, true, "deg"))},
-       {"--parallel", example::parallel_help(), &parallel_mode,
-        example::one_of({"auto", "across", "inside"})},
-       {"--damping", example::damping_help(), &damping, example::one_of({"local", "adaptive"})}});
+       example::parallel_option(&parallel_mode),
+       example::damping_option(&damping)});
   example::apply_threads(opt);
   example::dem_settings d;
   d.adaptive_damping = damping == "adaptive";
@@ -41,12 +40,7 @@ int main(int argc, char** argv) try {
   const double alpha = deg(45);
   std::vector<double> thetas =
       opt.quick ? std::vector<double>{60, 75} : std::vector<double>{60, 65, 70, 75};
-  if (!thetas_text.empty()) {
-    thetas.clear();
-    std::stringstream ss(thetas_text);
-    for (std::string t; std::getline(ss, t, ',');)
-      thetas.push_back(example::number("--theta", t));
-  }
+  if (!thetas_text.empty()) thetas = example::numbers("--theta", thetas_text);
   const double paper_dem[] = {31, 32, 36.5, 44}, paper_lem[] = {52.4, 54, 59, 71.5},
                paper_fos[] = {1.46, 1.50, 1.49, 1.53};
 

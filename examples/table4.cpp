@@ -176,8 +176,7 @@ int main(int argc, char** argv) try {
       argc, argv, "table4",
       {{"--sensitivity", "1 = also run the geometry sensitivity table (default 1; 0 with --quick)",
         &sens_text, example::one_of({"0", "1"})},
-       {"--parallel", example::parallel_help(), &parallel_text,
-        example::one_of({"auto", "across", "inside"})}});
+       example::parallel_option(&parallel_text)});
   example::apply_threads(opt);
   const bool sensitivity = sens_text.empty() ? !opt.quick : sens_text == "1";
   const std::string dir = opt.out;

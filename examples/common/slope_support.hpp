@@ -61,6 +61,15 @@ inline double number(const std::string& option, const std::string& text) {
   return v;
 }
 
+/// A comma-separated list option's values (number_list checked the text), in their order.
+inline std::vector<double> numbers(const std::string& option, const std::string& text) {
+  std::vector<double> out;
+  std::stringstream ss(text);
+  for (std::string t; std::getline(ss, t, ',');)
+    out.push_back(number(option, t));
+  return out;
+}
+
 // ---- scenes and DEM settings --------------------------------------------------------------------
 
 constexpr double unit_weight = fdem::presets::unit_weight; ///< gamma [N/m^3], Sect. 4.1
@@ -252,6 +261,16 @@ inline const char* parallel_help() {
          "thread until the threads run out of depths, then on the threads set free, or one "
          "after the other with every thread inside each (default auto: across with at least as "
          "many depths as threads; the depths do not depend on it)";
+}
+
+/// `--parallel auto|across|inside` into `mode` (example::run_jobs reads it).
+inline extra_option parallel_option(std::string* mode) {
+  return {"--parallel", parallel_help(), mode, one_of({"auto", "across", "inside"})};
+}
+
+/// `--damping local|adaptive` into `damping`.
+inline extra_option damping_option(std::string* damping) {
+  return {"--damping", damping_help(), damping, one_of({"local", "adaptive"})};
 }
 
 /// Runs `job(i)` for every i in [0, n), the largest `cost[i]` first: across the threads, each
