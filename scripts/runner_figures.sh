@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The closing-note figures of the scene runner (issue 15), for a quiet machine:
+# The scene runner's figures (docs/SCENES.md), for a quiet machine:
 #   - `fdem check` wall time on every shipped scene (target < 1 s each);
 #   - `fdem critical-depth` on table1_theta65.toml: Ds and bracket (must equal
 #     `table1 --theta 65`'s 47 m, which this script also runs unless SKIP_TABLE1=1);

@@ -50,7 +50,7 @@ inline Eigen::Vector3d tilted_gravity(double beta, double gm = g) {
   return Eigen::Vector3d(0.0, -gm * std::sin(beta), -gm * std::cos(beta));
 }
 
-/// A joint with the given strength (radians, Pa) and the MODEL.md default stiffnesses.
+/// A joint with the given strength (radians, Pa) and the docs/MODEL.md default stiffnesses.
 inline fdem::joint_material joint(double phi, double cohesion, double tensile, double kn = 10e9,
                                   double ks = 4e9) {
   fdem::joint_material m;

@@ -1,4 +1,4 @@
-// Bad input (issue 7): every parameter out of its domain is refused with fdem::invalid_parameter
+// Bad input: every parameter out of its domain is refused with fdem::invalid_parameter
 // whose message names the parameter and the bad value, before it can turn into a NaN, a hang or
 // a silent wrong answer; conditions that are legitimate but have no answer (LEM theta <= phi, a
 // model with nothing fixed) are reported, not thrown.

@@ -1,7 +1,7 @@
 // Contact detection and lump points: a lattice has the closed-form number of contacts with whole
 // faces as patches; stepped rows give partial patches and faces touching two neighbours; the
-// corner and Gauss rules put their points where MODEL.md sect. 3 says, with the area shares that
-// keep area, centroid (and for Gauss, second moments) exact.
+// corner and Gauss rules put their points where docs/MODEL.md sect. 3 says, with the area shares
+// that keep area, centroid (and for Gauss, second moments) exact.
 #include <fdem/fdem.hpp>
 
 #include <catch2/catch.hpp>

@@ -333,12 +333,12 @@ TEST_CASE("one joint set, a set-1 plane through the cut's toe: DEM F within 5 % 
               fdem::verdict::stable);
     const auto o = wedge_fos_options(relax);
     const auto r = fdem::factor_of_safety(sm.model, st, o);
-    // 5 % (issue 11's figure) = the search's half bracket (0.005 / F: 0.3-0.4 % at F 1.3-1.9)
-    // plus the discretisation left once the plane is the one Eq. 8 assumes, measured at 2.8 and
-    // 3.4 % here and -0.8 to -3.6 % at 16-52 m in fos_depth's theta 65 deg column: the cells on
-    // the plane whose centroid lies in front of the face go with the excavation, so the wedge
-    // slides on a plane about 2 m shorter than Eq. 8's (docs/REPRODUCTION.md, measured there as
-    // the rigid-body LEM of the blocks that move). That shortfall is fixed, so it is 16 % of the
+    // 5 % (the accuracy asked of the DEM F) = the search's half bracket (0.005 / F: 0.3-0.4 % at
+    // F 1.3-1.9) plus the discretisation left once the plane is the one Eq. 8 assumes, measured
+    // at 2.8 and 3.4 % here and -0.8 to -3.6 % at 16-52 m in fos_depth's theta 65 deg column: the
+    // cells on the plane whose centroid lies in front of the face go with the excavation, so the
+    // wedge slides on a plane about 2 m shorter than Eq. 8's (docs/REPRODUCTION.md, measured there
+    // as the rigid-body LEM of the blocks that move). That shortfall is fixed, so it is 16 % of the
     // plane at 8 m (hence 8 m's -8.3 %) and grows with tan(theta) (theta 75 deg: -8 % at 32 m).
     const double tol = 0.05;
     INFO("D " << d << " m: DEM F " << r.fos << " [" << r.stable_factor << ", " << r.failed_factor

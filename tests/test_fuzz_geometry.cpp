@@ -555,7 +555,7 @@ TEST_CASE("fuzz: the general cutter (1-4 sets, non-convex sections, persistence)
 TEST_CASE("fuzz: the general cutter's trace break points next to a short piece (21 seeds of "
           "478-1878) are convex to round-off: the same invariants",
           "[fuzz]") {
-  // Found by FDEM_FUZZ_CASES=2000 of the case above (session 4): in plane strain, a
+  // Found by FDEM_FUZZ_CASES=2000 of the case above: in plane strain, a
   // non-persistent set's edge is split into open trace and rock bridge at break points
   // a + (z - a) t (cut_plane_strain), each off the line a z by its own rounding: at most 0.47
   // epsilons of the largest coordinate over these seeds (seed 478's block 45: 4e-17 m, the

@@ -1,4 +1,4 @@
-// The hard-case stability suite, part 1: materials, contrasts and geometry (issue 7). Every case
+// The hard-case stability suite, part 1: materials, contrasts and geometry. Every case
 // checks that no NaN or Inf appears anywhere in the state, that the energy never grows beyond
 // the leapfrog bound of hard_support.hpp (damped or frictional runs: sinks only), and that relax
 // reaches the right verdict within its step budget. Part 2 (test_hard_cases_time.cpp) covers

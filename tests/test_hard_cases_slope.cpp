@@ -1,4 +1,4 @@
-// The hard-case stability suite, part 3: the slope, excavation and sweep layers (issue 7). The
+// The hard-case stability suite, part 3: the slope, excavation and sweep layers. The
 // same checks as parts 1 and 2 - no NaN or Inf anywhere in the state, the energy of every
 // relaxation within the leapfrog bound of hard_support.hpp, the right verdict within the step
 // budget - made through energy_checked_stepper, which watches every relaxation that run_stage,

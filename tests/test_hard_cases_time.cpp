@@ -1,5 +1,5 @@
 // The hard-case stability suite, part 2: free flight, breakage, mass removal, toppling, a long
-// undamped run, the time-step limit and single precision (issue 7). Same checks as part 1
+// undamped run, the time-step limit and single precision. Same checks as part 1
 // (test_hard_cases.cpp): no NaN or Inf anywhere, energy within the leapfrog bound, the right
 // verdict within the step budget.
 #include "hard_support.hpp"

@@ -46,7 +46,8 @@ TEST_CASE("Eq. 9 reproduces Table 1's LEM row", "[lem]") {
     CHECK(ds.reason.empty());
     CHECK(std::abs(ds.depth - printed[i]) <= 0.05 + 1e-9);
   }
-  // Table 1 prints 59 for 70 deg; Eq. 9 gives 59.550 m, so MODEL.md's 59.5 is the right rounding.
+  // Table 1 prints 59 for 70 deg; Eq. 9 gives 59.550 m, so docs/MODEL.md's 59.5 is the right
+  // rounding.
   const double at70 = critical_depth_triangle(70 * deg, sect45_joint, rock_unit_weight).depth;
   CHECK(at70 == Approx(59.54998).margin(1e-5));
   CHECK(std::abs(at70 - 59.0) > 0.5);

@@ -1,7 +1,7 @@
 // Undamped dynamics against closed forms (elastic law, so no point fails):
 // - normal and shear oscillation periods 2 pi sqrt(m/k) of a block on its springs;
 // - the rocking and twisting stiffness of a face (rotational stiffness k_theta = kn int a^2 dA for
-//   the Gauss rule, 3x that for the corner rule, MODEL.md sect. 3) from the rocking frequency;
+//   the Gauss rule, 3x that for the corner rule, docs/MODEL.md sect. 3) from the rocking frequency;
 // - energy: the total of m.energy() is bounded with no drift, and leapfrog's exact invariant is
 //   conserved to round-off on a multi-block 3D and plane-strain model with gravity, rotations and
 //   shear, which only holds if the contact kernel's forces and moments are the exact gradient of

@@ -1,10 +1,10 @@
-// The plane-strain model against the 3D model with rollers (MODEL.md sect. 2): the same jointed
-// slope generated both ways, one slab of unit length along x (the set normal to x has spacing
-// 1 = length_x), every 3D block constrained by dof_plane_strain_rollers. Per unit length the two
-// are the same mechanical system: masses and the inertia about x agree, the 3D face of length L
-// and depth 1 has its 4 corner points (A/4 each) at the 2D segment's 2 ends (A/2 each), and the
-// constrained DOFs never move. So with the same time step the trajectories agree to round-off,
-// and so do the relax() verdicts and the moving blocks.
+// The plane-strain model against the 3D model with rollers (docs/MODEL.md sect. 2): the same
+// jointed slope generated both ways, one slab of unit length along x (the set normal to x has
+// spacing 1 = length_x), every 3D block constrained by dof_plane_strain_rollers. Per unit length
+// the two are the same mechanical system: masses and the inertia about x agree, the 3D face of
+// length L and depth 1 has its 4 corner points (A/4 each) at the 2D segment's 2 ends (A/2 each),
+// and the constrained DOFs never move. So with the same time step the trajectories agree to
+// round-off, and so do the relax() verdicts and the moving blocks.
 #include "core_scenes.hpp"
 
 #include <catch2/catch.hpp>

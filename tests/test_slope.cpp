@@ -259,7 +259,7 @@ TEST_CASE("plane strain and a thin 3D slab with rollers give the same critical d
                           << r3.failed_depth << "]");
   REQUIRE(r2.found);
   REQUIRE(r3.found);
-  // Per metre along x the two are the same system (MODEL.md sect. 2): the same equilibria at
+  // Per metre along x the two are the same system (docs/MODEL.md sect. 2): the same equilibria at
   // every stage, so the same verdicts and the same bracket, although the 3D model's set-3
   // contacts between the slabs give it another time step and path to each equilibrium.
   CHECK(r3.depth == Approx(r2.depth));

@@ -1,4 +1,4 @@
-// Strength of a lump point (MODEL.md sect. 4):
+// Strength of a lump point (docs/MODEL.md sect. 4):
 // - tension cut-off: a block hanging from a fixed one detaches exactly when its weight exceeds
 //   sigma_t A, and a detached point never regains tensile strength (it carries compression again
 //   once pushed back, nothing in tension);

@@ -1,4 +1,4 @@
-// Toppling on a rough incline (MODEL.md sect. 3): with the corner rule a block of width b and
+// Toppling on a rough incline (docs/MODEL.md sect. 3): with the corner rule a block of width b and
 // height h topples at tan(beta) = b/h, a free column of n cubes at tan(beta) = 1/n; with the
 // Gauss rule the same block topples at tan(beta) = b/(sqrt(3) h). Friction is high enough that
 // nothing slides (phi = 80 deg, tan phi = 5.7 against tan beta <= 1), and c = sigma_t = 0 so
@@ -106,7 +106,7 @@ TEST_CASE("corner rule: a block b x h topples at tan(beta) = b/h", "[toppling]")
   SECTION("plane strain, b/h = 1/2") {
     check_bracket<fdem::plane_strain>(1, 1.0, 2.0, 0.5, fdem::corner_rule{});
   }
-  SECTION("plane strain, b/h = 1/4 (MODEL.md's 1 x 4: 14.04 deg)") {
+  SECTION("plane strain, b/h = 1/4 (docs/MODEL.md's 1 x 4: 14.04 deg)") {
     check_bracket<fdem::plane_strain>(1, 1.0, 4.0, 0.25, fdem::corner_rule{});
   }
   SECTION("3D, b/h = 1/2") { check_bracket<fdem::space_3d>(1, 1.0, 2.0, 0.5, fdem::corner_rule{}); }

@@ -1,6 +1,6 @@
-// Lump-point rules (MODEL.md sect. 3): where a patch's 4 points (2 in plane strain) sit and what
-// share of the area each carries. The corner rule keeps the rigid-limit moment capacity (toppling
-// at tan b = b/h); the Gauss rule keeps the elastic rotational stiffness exactly.
+// Lump-point rules (docs/MODEL.md sect. 3): where a patch's 4 points (2 in plane strain) sit and
+// what share of the area each carries. The corner rule keeps the rigid-limit moment capacity
+// (toppling at tan b = b/h); the Gauss rule keeps the elastic rotational stiffness exactly.
 #pragma once
 
 #include "fdem/contact/patch.hpp"

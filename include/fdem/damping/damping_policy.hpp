@@ -1,4 +1,4 @@
-// Damping policies for dynamic relaxation (MODEL.md sect. 5): none, viscous mass-proportional
+// Damping policies for dynamic relaxation (docs/MODEL.md sect. 5): none, viscous mass-proportional
 // (Eqs. 1-2, with the contact part in the contact law's dashpot slot), Cundall's local
 // non-viscous damping, and kinetic damping. Each acts per degree of freedom in the integrator.
 #pragma once

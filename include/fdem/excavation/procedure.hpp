@@ -1,5 +1,5 @@
-// Excavation procedures (MODEL.md sect. 6, Fig. 5): a procedure maps an excavation depth to the
-// region removed from the cross-section; a plan is the list of stages a procedure takes.
+// Excavation procedures (docs/MODEL.md sect. 6, Fig. 5): a procedure maps an excavation depth to
+// the region removed from the cross-section; a plan is the list of stages a procedure takes.
 #pragma once
 
 #include "fdem/detail/require.hpp"

@@ -1,5 +1,5 @@
-// Density scaling to a typical block's time step (MODEL.md sect. 5): clipped slivers have a far
-// smaller stable step than whole cells and would set the step of the whole model. Giving them
+// Density scaling to a typical block's time step (docs/MODEL.md sect. 5): clipped slivers have a
+// far smaller stable step than whole cells and would set the step of the whole model. Giving them
 // fictitious inertia (gravity stays on the real mass) changes the path to equilibrium, never the
 // equilibrium, and lets every block advance at the step of a typical one.
 #pragma once

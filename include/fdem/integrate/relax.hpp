@@ -1,5 +1,6 @@
 // relax(): drive a stepper until the model is in equilibrium, has failed, or the step budget is
-// spent (MODEL.md sect. 5), and say which, with the moving blocks and the slipping lump points.
+// spent (docs/MODEL.md sect. 5), and say which, with the moving blocks and the slipping lump
+// points.
 #pragma once
 
 #include "fdem/detail/require.hpp"
@@ -43,7 +44,7 @@ struct relax_options {
   int check_interval = 20; ///< steps between convergence checks (and observer calls)
   int confirmations = 2;   ///< consecutive checks below tolerance needed for `stable`
   /// Failure distance [m]: a block that moves more than this since the stage began means
-  /// failure. 0 = 10 % of the smallest block dimension (MODEL.md).
+  /// failure. 0 = 10 % of the smallest block dimension (docs/MODEL.md).
   double failure_distance = 0.0;
   double time_step = 0.0;        ///< [s]; 0 = the stable step times `time_step_factor`
   double time_step_factor = 0.8; ///< f in dt = f 2 / omega_max

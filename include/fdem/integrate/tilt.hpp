@@ -1,4 +1,4 @@
-// Tilting a table until its slope fails (Sect. 5, Fig. 14; MODEL.md sect. 8): the table stays
+// Tilting a table until its slope fails (Sect. 5, Fig. 14; docs/MODEL.md sect. 8): the table stays
 // put in the model and gravity turns by beta about x, g = g (0, -sin beta, -cos beta), so the
 // downhill direction is -y. The angle rises in steps from rest with the state carried, each step
 // relaxed to a verdict; past the first failed step the march restarts from the last stable state
@@ -167,7 +167,8 @@ relax_result relax_at_angle(Stepper& stepper, Model& m, double beta, const tilt_
   return relax(stepper, m, opt.relax);
 }
 
-/// The failure distance relax() uses for `m` with `opt` (MODEL.md: 10 % of the smallest block).
+/// The failure distance relax() uses for `m` with `opt` (docs/MODEL.md: 10 % of the smallest
+/// block).
 template <class Model> double failure_distance_of(const Model& m, const relax_options& opt) {
   if (opt.failure_distance > 0) return opt.failure_distance;
   double d = HUGE_VAL;

@@ -283,7 +283,7 @@ public:
 
   // --- time step
   /// Upper bound of omega^2 for block b from its springs (Gershgorin-type bound over the
-  /// mass-normalised stiffness, MODEL.md sect. 5): 2 sum k (1/m + (r x e)^T I^-1 (r x e)).
+  /// mass-normalised stiffness, docs/MODEL.md sect. 5): 2 sum k (1/m + (r x e)^T I^-1 (r x e)).
   double omega_squared_bound(int b) const { return omega2_[idx(b)]; }
   /// The stable step f * 2 / omega_max over the free blocks (infinite with no springs).
   double stable_time_step(double factor = 0.8) const {

@@ -11,8 +11,8 @@
 
 namespace fdem {
 
-/// A family of parallel planes n . p = offset + k spacing. Angles in radians (MODEL.md sect. 1):
-/// the dip direction is the azimuth of steepest descent from +x toward +y, the dip is from the
+/// A family of parallel planes n . p = offset + k spacing. Angles in radians (docs/MODEL.md sect.
+/// 1): the dip direction is the azimuth of steepest descent from +x toward +y, the dip is from the
 /// horizontal; n = (cos psi sin theta, sin psi sin theta, cos theta) is the upward normal.
 struct joint_set {
   double dip_direction = 0.0;

@@ -11,7 +11,7 @@ namespace fdem {
 /// Interface properties of a joint set (or of intact rock treated as a bonded interface).
 /// SI units: kn, ks in Pa/m; cohesion and tensile strength in Pa; friction angle in radians.
 struct joint_material {
-  double normal_stiffness = 10e9;             ///< kn [Pa/m] (MODEL.md default for joints)
+  double normal_stiffness = 10e9;             ///< kn [Pa/m] (docs/MODEL.md default for joints)
   double shear_stiffness = 4e9;               ///< ks [Pa/m]
   double friction_angle = 0.5235987755982988; ///< phi [rad], 30 deg
   double cohesion = 0.13e6;                   ///< c [Pa]
@@ -35,7 +35,7 @@ struct joint_material {
 inline joint_material paper_joint() { return joint_material{}; }
 
 /// The paper's intact rock as a bonded interface: phi 50 deg, c 0.6 MPa, sigma_t 0.6 MPa,
-/// kn 50 GPa/m, ks 20 GPa/m (stiffnesses: MODEL.md defaults).
+/// kn 50 GPa/m, ks 20 GPa/m (stiffnesses: docs/MODEL.md defaults).
 inline joint_material paper_intact_rock() {
   return joint_material{50e9, 20e9, 50.0 * 3.14159265358979323846 / 180.0, 0.6e6, 0.6e6, "intact"};
 }

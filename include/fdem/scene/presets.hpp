@@ -50,7 +50,7 @@ struct dem_settings {
   bool adaptive_damping = false;
 };
 
-/// The paper's joint (Sect. 4.1: phi 30 deg, sigma_t 0.6 MPa; MODEL.md stiffnesses) with the
+/// The paper's joint (Sect. 4.1: phi 30 deg, sigma_t 0.6 MPa; docs/MODEL.md stiffnesses) with the
 /// given cohesion [MPa], friction angle [deg] and tensile strength [MPa].
 inline joint_material joint(double c_mpa, double phi_deg = 30, double sigma_t_mpa = 0.6) {
   joint_material j = paper_joint();

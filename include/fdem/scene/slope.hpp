@@ -1,5 +1,5 @@
-// Rock-slope scenes (MODEL.md sect. 6, the paper's Figs. 2 and 10): the cross-section, the three
-// joint sets from the joint inclination theta, materials, boundary conditions, and the model
+// Rock-slope scenes (docs/MODEL.md sect. 6, the paper's Figs. 2 and 10): the cross-section, the
+// three joint sets from the joint inclination theta, materials, boundary conditions, and the model
 // built from one description either in plane strain (the default where the scene is uniform
 // along x) or in 3D.
 #pragma once
@@ -54,7 +54,7 @@ struct slope_scene {
     }
   }
 
-  /// The three joint sets in the MODEL.md frame: psi 270 deg / theta, 90 deg / 90 deg - theta,
+  /// The three joint sets in the docs/MODEL.md frame: psi 270 deg / theta, 90 deg / 90 deg - theta,
   /// 0 / 90 deg.
   std::vector<joint_set> joint_sets() const {
     validate();
