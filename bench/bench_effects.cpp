@@ -61,8 +61,8 @@ void effect(benchmark::State& state, scene s, Damping damping) {
 }
 
 /// The whole step on the plane-strain slope of Sect. 4.1 (Fig. 2, alpha 45, theta 65, the
-/// default scene) at joint spacing `spacing`: ~740 blocks at 2 m, ~3k at 1 m. The issue's
-/// per-step target for a ~1k-block plane-strain slope is read from us_per_step.
+/// default scene) at joint spacing `spacing`: ~740 blocks at 2 m, ~3k at 1 m; us_per_step
+/// is the figure docs/PERFORMANCE.md quotes for a ~1k-block plane-strain slope.
 void slope_step(benchmark::State& state, double spacing) {
   fdem::slope_scene scene;
   scene.spacing = {spacing, spacing, spacing};

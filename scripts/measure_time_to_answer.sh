@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Issue #16's figures as ratios to the baseline commit (57ec6e0, "today's main" of the issue),
+# The time to an answer as ratios to a baseline commit (57ec6e0, the engine before the SIMD lanes),
 # built and run beside this tree on the same machine in the same run: the whole step at 64k and
 # 256k blocks on 1 and 2 threads (lump-point updates/s), one Table 1 critical depth (theta 65) on
 # 2 threads (time and Ds), the examples of scripts/run_main.sh (table1 + fig13), and the 1 -> 2
@@ -8,7 +8,7 @@
 # idle cores (the baseline's examples are most of it); run it on an otherwise idle machine.
 #   bash scripts/measure_time_to_answer.sh [--base DIR] [--repeats N] [--example-repeats N]
 #                                          [--skip-build] [--no-examples] [--quick] [--out DIR]
-# --quick passes --quick to the examples (a smoke test of this script, not the issue's figures);
+# --quick passes --quick to the examples (a smoke test of this script, not figures to record);
 # --summary-only reprints the table from DIR/runs.csv of an earlier run.
 # The new tree also runs Table 1 theta 65 and the run_main examples with --damping adaptive (the
 # knob: a second block of rows, each against the baseline's default).

@@ -343,7 +343,7 @@ TEST_CASE("a model with no fixed block under gravity is allowed and reports fail
   REQUIRE_THROWS_WITH(fdem::relax(st, m), Contains("unbalanced-force reference [N] = 0"));
 }
 
-// ---- inputs validated by this issue's audit ----------------------------------------------------
+// ---- relaxation, stepper, model and lump-rule parameters ----------------------------------------
 
 TEST_CASE("relax_options out of range are refused by name", "[bad_input]") {
   const fdem::relax_options base{};
