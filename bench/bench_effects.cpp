@@ -17,10 +17,12 @@ using elastic = fdem::linear_elastic_law;
 using mc_dashpot =
     fdem::contact_law<fdem::mohr_coulomb<fdem::keep_cohesion>, fdem::contact_dashpot>;
 
-/// Stock Mohr-Coulomb under another name: not a stock law, so the kernel skips its fast path
-/// (every point intact and inside its yield surface) and calls the law at each lump point, as it
-/// does for any user-written slot. Same physics as mc_keep: the difference is the fast path.
-struct mc_generic_strength : fdem::mohr_coulomb<fdem::keep_cohesion> {};
+/// Stock Mohr-Coulomb whose `lanes` trait says no: the kernel skips its fast path (every point
+/// intact and inside its yield surface) and calls the law at each lump point, as it does for any
+/// user-written slot. Same physics as mc_keep: the difference is the fast path.
+struct mc_generic_strength : fdem::mohr_coulomb<fdem::keep_cohesion> {
+  static constexpr bool lanes = false;
+};
 using mc_generic = fdem::contact_law<mc_generic_strength>;
 
 /// A user-written strength slot: Eq. 5 (friction and cohesion) without the tension cut-off and

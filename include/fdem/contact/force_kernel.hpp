@@ -7,6 +7,7 @@
 #include "fdem/blocks/space.hpp"
 #include "fdem/contact/lanes.hpp"
 #include "fdem/law/contact_law.hpp"
+#include "fdem/law/point_context.hpp"
 
 #include <cstddef>
 #include <cstdint>
@@ -23,20 +24,12 @@
 
 namespace fdem::detail {
 
-/// Whether a law is built from the stock slots (linear normal, incremental shear, elastic or
-/// Mohr-Coulomb strength, no damping or dashpot). Those get a fast path that evaluates a
+/// Whether a law runs on the fast path: its slots' own `lanes` traits (point_context.hpp) say
+/// their operations are the stock ones (linear normal, incremental shear, elastic or Mohr-Coulomb
+/// strength, no damping or dashpot) and none needs the point's context. Those evaluate a
 /// contact's points side by side, straight-line code the compiler can vectorise; it gives the
 /// same result as the per-point law, which still handles every other point (and any other law).
-template <class Law> struct stock_law : std::false_type {};
-template <class Strength, class Damping>
-struct stock_law<contact_law<Strength, Damping, linear_normal, incremental_shear>>
-    : std::bool_constant<(
-          std::is_same_v<Strength, elastic> ||
-          std::is_same_v<Strength, mohr_coulomb<keep_cohesion>> ||
-          std::is_same_v<
-              Strength,
-              mohr_coulomb<drop_cohesion>>)&&(std::is_same_v<Damping, no_contact_damping> ||
-                                              std::is_same_v<Damping, contact_dashpot>)> {};
+template <class Law> using stock_law = runs_in_lanes<Law>;
 
 /// The scalar type of X: X itself, or the element type of a lane group.
 template <class X, class = void> struct scalar_of { using type = X; };
@@ -113,11 +106,13 @@ FDEM_INLINE void fast_dashpots(const Law& law, const Mat& mat, const X* area, co
 /// The law at a contact's P points from their relative motion (normal opening dun, normal and
 /// shear velocities dvn, dvs): updates the stored shear forces `fs` and `flags`, returns the
 /// forces on block j in the patch frame (fn, fso).
-template <int P, int NS, class Law, class T>
+/// `ctx` (one per point) is read only by a law that needs_context.
+template <int P, int NS, class Law, class T, class Ctx>
 FDEM_INLINE void evaluate_points(const Law& law, const material_coeffs<T>& mat,
                                  const T* FDEM_RESTRICT area, const T (&dun)[P], const T (&dvn)[P],
                                  const T (&dvs)[P][NS], T dt, T* FDEM_RESTRICT fs,
-                                 std::uint8_t* FDEM_RESTRICT flags, T (&fn)[P], T (&fso)[P][NS]) {
+                                 std::uint8_t* FDEM_RESTRICT flags, T (&fn)[P], T (&fso)[P][NS],
+                                 const Ctx* ctx) {
   if constexpr (stock_law<Law>::value) {
     // Fast path: every point intact and strictly inside its yield surface (the common case).
     using Strength = typename Law::strength_type;
@@ -137,9 +132,37 @@ FDEM_INLINE void evaluate_points(const Law& law, const material_coeffs<T>& mat,
       return;
     }
   }
-  for (int k = 0; k < P; ++k)
-    law.template operator()<NS>(mat, area[k], dun[k], dvn[k], dvs[k], dt, fs + NS * k, flags[k],
-                                fn[k], fso[k]);
+  for (int k = 0; k < P; ++k) {
+    if constexpr (needs_point_context<Law>::value)
+      law.template operator()<NS>(mat, area[k], dun[k], dvn[k], dvs[k], dt, fs + NS * k, flags[k],
+                                  fn[k], fso[k], ctx[k]);
+    else
+      law.template operator()<NS>(mat, area[k], dun[k], dvn[k], dvs[k], dt, fs + NS * k, flags[k],
+                                  fn[k], fso[k]);
+  }
+  (void)ctx;
+}
+
+/// The context of contact c's P points for a law that needs it: positions from the patch frame
+/// (initial geometry, as model::point_position) and the pore pressures (0 where none is set).
+template <class Space, class Hot, class T>
+FDEM_INLINE void point_contexts(const Hot& h, std::ptrdiff_t c, const T* n, const T* t1,
+                                const T* oa, const T* ob,
+                                point_context<T, Space::dim> (&ctx)[Space::points]) {
+  constexpr int D = Space::dim, P = Space::points;
+  const T* p = h.p0 + D * c;
+  for (int k = 0; k < P; ++k) {
+    if constexpr (D == 2) {
+      ctx[k].position[0] = p[0] + oa[k] * n[1];
+      ctx[k].position[1] = p[1] - oa[k] * n[0];
+    } else {
+      const T t2[3] = {n[1] * t1[2] - n[2] * t1[1], n[2] * t1[0] - n[0] * t1[2],
+                       n[0] * t1[1] - n[1] * t1[0]};
+      for (int d = 0; d < 3; ++d)
+        ctx[k].position[d] = p[d] + oa[k] * t1[d] + ob[k] * t2[d];
+    }
+    ctx[k].pore_pressure = h.pore ? h.pore[P * c + k] : T(0);
+  }
 }
 
 /// Relative motion at a contact's lump points, for one contact or a lane group: from the two
@@ -317,8 +340,16 @@ FDEM_INLINE void contact_force_of(const Hot& h, const Law& law, T dt, int c, con
   const T* FDEM_RESTRICT ob = D == 3 ? h.off_b + cc * P : oa;
   T t2[3], dun[P], dvn[P], dvs[P][NS], fn[P], fso[P][NS];
   relative_motion<Space>(ki, kj, n, t1, h.p0 + D * cc, oa, ob, t2, dun, dvn, dvs);
-  evaluate_points<P, NS>(law, h.materials[h.cmat[cc]], h.area + cc * P, dun, dvn, dvs, dt,
-                         h.fs + cc * P * NS, h.flags + cc * P, fn, fso);
+  if constexpr (needs_point_context<Law>::value) {
+    point_context<T, D> ctx[P];
+    point_contexts<Space>(h, cc, n, t1, oa, ob, ctx);
+    evaluate_points<P, NS>(law, h.materials[h.cmat[cc]], h.area + cc * P, dun, dvn, dvs, dt,
+                           h.fs + cc * P * NS, h.flags + cc * P, fn, fso, ctx);
+  } else {
+    evaluate_points<P, NS>(law, h.materials[h.cmat[cc]], h.area + cc * P, dun, dvn, dvs, dt,
+                           h.fs + cc * P * NS, h.flags + cc * P, fn, fso,
+                           static_cast<const point_context<T, D>*>(nullptr));
+  }
   combine_points<Space>(n, t1, t2, oa, ob, fn, fso, f, mo);
 }
 template <class Space, class Law, class Hot, class T>
@@ -595,7 +626,8 @@ inline void contact_forces_lanes(simd_isa isa, const Hot& h, const Law& law, T d
 }
 #endif
 
-/// Whether the stepper may run law `Law` in lanes of `isa` (the stock laws' fast path only).
+/// Whether the stepper may run law `Law` in lanes of `isa`: the law's `lanes` trait (see
+/// stock_law), never a law that needs the point's context.
 template <class Law> constexpr bool lanes_for_law = FDEM_HAVE_LANES&& stock_law<Law>::value;
 
 /// Contact forces for active contacts [begin, end) of the hot view `h` (see contact_force).

@@ -1,10 +1,10 @@
 // The dynamic-relaxation stepper: central-difference (leapfrog) integration of rigid blocks under
-// contact forces, gravity and a damping policy. One step is one sweep over the blocks in index
-// order: each contact is computed at its earlier block (from the state at the start of the step)
-// and added to both blocks' sums, and each block is damped and integrated as soon as all its
-// contacts are in, while its data are still in cache. Each block sums its contacts in ascending
-// contact order whatever the thread count, so results are bitwise identical for any number of
-// threads. No allocation, virtual call or exception inside a step.
+// contact forces, gravity, the model's external loads and a damping policy. One step is one sweep
+// over the blocks in index order: each contact is computed at its earlier block (from the state at
+// the start of the step) and added to both blocks' sums, and each block is damped and integrated as
+// soon as all its contacts are in, while its data are still in cache. Each block sums its contacts
+// in ascending contact order whatever the thread count, so results are bitwise identical for any
+// number of threads. No allocation, virtual call or exception inside a step.
 #pragma once
 
 #include "fdem/contact/force_kernel.hpp"
@@ -52,8 +52,9 @@ public:
   int min_parallel_contacts = 256;
   /// Instruction set of the contact kernel: by default the one measured fastest for the model
   /// (simd_isa_for_model; FDEM_SIMD in the environment overrides it). Every choice gives
-  /// bitwise the same results (no FMA contraction in the lanes); laws other than the stock
-  /// ones always run scalar.
+  /// bitwise the same results (no FMA contraction in the lanes); a law whose `lanes` trait is
+  /// false (point_context.hpp: any slot not of the stock kind, or one that needs the point's
+  /// context) always runs scalar.
   simd_isa simd = simd_isa::automatic;
 
   dynamic_relaxation() = default;
@@ -246,9 +247,23 @@ private:
     return s;
   }
 
-  /// Sums of blocks [b0, b1) back to (weight, 0), ready for the next step's contacts.
+  /// Sums of blocks [b0, b1) back to (weight, 0), or (weight + external force, external moment)
+  /// when the model has external loads, ready for the next step's contacts. Without loads this
+  /// is the code it always was: a dry scene's sums are bitwise those of before.
   template <class Space, class Hot> static void reset_sums(const Hot& h, int b0, int b1) {
     constexpr int D = Space::dim, W = Space::dim + Space::rot;
+    if (h.load) {
+      for (int b = b0; b < b1; ++b) {
+        auto* a = h.acc + static_cast<std::ptrdiff_t>(b) * W;
+        const auto* l = h.load + static_cast<std::ptrdiff_t>(b) * W;
+        const auto& c = h.cst[b];
+        for (int d = 0; d < D; ++d)
+          a[d] = c.weight[d] + l[d];
+        for (int r = D; r < W; ++r)
+          a[r] = l[r];
+      }
+      return;
+    }
     for (int b = b0; b < b1; ++b) {
       auto* a = h.acc + static_cast<std::ptrdiff_t>(b) * W;
       const auto& c = h.cst[b];

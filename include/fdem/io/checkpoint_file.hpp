@@ -25,8 +25,9 @@
 
 namespace fdem::io {
 
-/// Version of the checkpoint layout; a file of another version is refused.
-constexpr std::uint32_t checkpoint_version = 2;
+/// Version of the checkpoint layout; a file of another version is refused. 3: the model state
+/// carries the external loads and pore pressures (effects), after the step count.
+constexpr std::uint32_t checkpoint_version = 3;
 
 /// 64-bit FNV-1a over bytes, continuing from `h`.
 inline std::uint64_t fnv1a(const void* data, std::size_t n,
@@ -277,6 +278,8 @@ template <class Space, class T> void put_state(byte_writer& w, const model_state
   w.put(s.fixed);
   w.put(s.time);
   w.put(s.steps);
+  w.put(s.loads);
+  w.put(s.pore);
 }
 
 /// Reads a model state written by put_state().
@@ -290,6 +293,8 @@ template <class Space, class T> model_state<Space, T> get_state(byte_reader& r) 
   s.fixed = r.get_vector<unsigned>();
   s.time = r.get<double>();
   s.steps = r.get<long>();
+  s.loads = r.get_vector<T>();
+  s.pore = r.get_vector<T>();
   return s;
 }
 

@@ -1,9 +1,12 @@
 // The contact law as a bundle of slots (normal, shear, strength, contact damping), each a type,
 // called in a fixed order at each lump point. A slot the scene does not use is an empty type
 // whose hooks compile to nothing (LIGGGHTS-style), so a scene pays only for what it asks for.
+// Each slot's traits (point_context.hpp) say whether the kernel's SIMD lanes can run it and
+// whether it needs the lump point's context (position, pore pressure).
 #pragma once
 
 #include "fdem/detail/require.hpp"
+#include "fdem/law/point_context.hpp"
 #include "fdem/law/point_state.hpp"
 
 #include <cmath>
@@ -13,6 +16,7 @@ namespace fdem {
 
 /// Normal slot: Fn = -kn S dun (positive = compression), Eq. 3.
 struct linear_normal {
+  static constexpr bool lanes = true;
   template <class T> static T force(const material_coeffs<T>& m, T area, T dun) {
     return -m.kn * area * dun;
   }
@@ -21,6 +25,7 @@ struct linear_normal {
 /// Shear slot: incremental, Fs <- Fs - ks S d(dus); the increment is the relative shear
 /// velocity times dt, exactly dus_now - dus_prev for the central-difference update.
 struct incremental_shear {
+  static constexpr bool lanes = true;
   template <int NS, class T>
   static void update(const material_coeffs<T>& m, T area, const T* dvs, T dt, T* fs) {
     const T k = m.ks * area * dt;
@@ -32,6 +37,7 @@ struct incremental_shear {
 /// Strength slot: none. Linear elastic springs that never fail (tests, elastic studies).
 struct elastic {
   static constexpr bool can_fail = false;
+  static constexpr bool lanes = true;
   template <int NS, class T>
   static void apply(const material_coeffs<T>&, T, T, T&, T*, std::uint8_t&) {}
 };
@@ -48,6 +54,7 @@ struct drop_cohesion {
 /// Strength slot: Mohr-Coulomb with tension cut-off and bond breakage (Eqs. 4-5).
 template <class Residual = keep_cohesion> struct mohr_coulomb {
   static constexpr bool can_fail = true;
+  static constexpr bool lanes = true;
   using residual = Residual;
   template <int NS, class T>
   static void apply(const material_coeffs<T>& m, T area, T dun, T& fn, T* fs, std::uint8_t& flags) {
@@ -92,6 +99,7 @@ template <class Residual = keep_cohesion> struct mohr_coulomb {
 /// Contact damping slot: none.
 struct no_contact_damping {
   static constexpr bool active = false;
+  static constexpr bool lanes = true;
   void validate() const {}
   template <int NS, class T>
   void add(const material_coeffs<T>&, T, T, T, const T*, std::uint8_t, T&, T*) const {}
@@ -102,6 +110,7 @@ struct no_contact_damping {
 /// stored shear force, so it never counts toward the Coulomb limit.
 struct contact_dashpot {
   static constexpr bool active = true;
+  static constexpr bool lanes = true;
   double beta = 1e-4; ///< [s]: dashpot coefficient over spring stiffness
   /// A negative beta would feed energy in; NaN would poison every force.
   void validate() const { detail::require_non_negative("contact_dashpot.beta [s]", beta); }
@@ -116,30 +125,61 @@ struct contact_dashpot {
   }
 };
 
-/// A contact law: the slots, called in order normal, shear, strength, damping.
+/// A contact law: the slots, called in order normal, shear, strength, damping. A slot with
+/// `needs_context` gets the lump point's point_context as its last argument (then so must the
+/// law's caller); the law runs in the kernel's SIMD lanes only when every slot says `lanes` and
+/// none needs the context.
 template <class Strength = mohr_coulomb<keep_cohesion>, class Damping = no_contact_damping,
           class Normal = linear_normal, class Shear = incremental_shear>
 struct contact_law {
   using strength_type = Strength;
   using damping_type = Damping;
+  using normal_type = Normal;
+  using shear_type = Shear;
   Damping damping{};
+
+  /// Whether a slot asks for the point's context (the kernel then builds one per point).
+  static constexpr bool needs_context =
+      needs_point_context<Normal>::value || needs_point_context<Shear>::value ||
+      needs_point_context<Strength>::value || needs_point_context<Damping>::value;
+  /// Whether the kernel's fast path and SIMD lanes evaluate this law (the slots' own traits).
+  static constexpr bool lanes = !needs_context && runs_in_lanes<Normal>::value &&
+                                runs_in_lanes<Shear>::value && runs_in_lanes<Strength>::value &&
+                                runs_in_lanes<Damping>::value;
 
   /// Throws invalid_parameter for a bad slot parameter (the stepper calls it before stepping).
   void validate() const { damping.validate(); }
 
   /// Evaluates one lump point: updates its stored shear force and flags, returns the forces on
   /// block j in the patch frame (normal, then shear components) including contact damping.
-  template <int NS, class T>
+  /// `ctx` is the point's point_context, given when (and only needed when) needs_context.
+  template <int NS, class T, class... Ctx>
   void operator()(const material_coeffs<T>& m, T area, T dun, T dvn, const T* dvs, T dt, T* fs,
-                  std::uint8_t& flags, T& fn_out, T* fs_out) const {
-    T fn = Normal::force(m, area, dun);
-    Shear::template update<NS>(m, area, dvs, dt, fs);
-    Strength::template apply<NS>(m, area, dun, fn, fs, flags);
+                  std::uint8_t& flags, T& fn_out, T* fs_out, const Ctx&... ctx) const {
+    static_assert(sizeof...(Ctx) <= 1, "at most one point_context");
+    static_assert(!needs_context || sizeof...(Ctx) == 1, "this law's slots need a point_context");
+    T fn;
+    if constexpr (needs_point_context<Normal>::value)
+      fn = Normal::force(m, area, dun, ctx...);
+    else
+      fn = Normal::force(m, area, dun);
+    if constexpr (needs_point_context<Shear>::value)
+      Shear::template update<NS>(m, area, dvs, dt, fs, ctx...);
+    else
+      Shear::template update<NS>(m, area, dvs, dt, fs);
+    if constexpr (needs_point_context<Strength>::value)
+      Strength::template apply<NS>(m, area, dun, fn, fs, flags, ctx...);
+    else
+      Strength::template apply<NS>(m, area, dun, fn, fs, flags);
     fn_out = fn;
     for (int s = 0; s < NS; ++s)
       fs_out[s] = fs[s];
-    if constexpr (Damping::active)
-      damping.template add<NS>(m, area, dun, dvn, dvs, flags, fn_out, fs_out);
+    if constexpr (Damping::active) {
+      if constexpr (needs_point_context<Damping>::value)
+        damping.template add<NS>(m, area, dun, dvn, dvs, flags, fn_out, fs_out, ctx...);
+      else
+        damping.template add<NS>(m, area, dun, dvn, dvs, flags, fn_out, fs_out);
+    }
   }
 };
 

@@ -1,6 +1,7 @@
 // The block model: rigid blocks with their mass properties, contacts with lump points, boundary
-// conditions and the dynamic state. Hot data are laid out for the contact loop: block state
-// packed per block (AoS), contact data one array per field (SoA), contact-major within a field.
+// conditions (gravity, supports, external loads from effects) and the dynamic state. Hot data are
+// laid out for the contact loop: block state packed per block (AoS), contact data one array per
+// field (SoA), contact-major within a field.
 #pragma once
 
 #include "fdem/blocks/block_shape.hpp"
@@ -78,6 +79,7 @@ public:
     material_defs_ = std::move(materials);
     check_shapes();
     init_blocks(density);
+    detection_ = detection;
     init_contacts(detect_contacts(shapes_, detection), rule);
     set_gravity(Eigen::Vector3d(0, 0, -9.81));
     rebuild_lists();
@@ -167,6 +169,71 @@ public:
     update_constants();
   }
   Eigen::Vector3d gravity() const { return gravity_; }
+  /// The contact detection options the model was built with (effects that need the patches'
+  /// outlines detect them again with these).
+  const detection_options& detection() const { return detection_; }
+
+  /// External loads on the blocks besides their weight (effects.hpp computes them: pseudo-static
+  /// forces, surcharge, water): per block D forces then R moments about its centroid [N, N m; per
+  /// metre in plane strain], num_blocks() * (D + R) values, added to the force sums where the
+  /// weight is, in every step until replaced. Part of the saved state. All zeros clears them: a
+  /// model without loads steps exactly as one that never had any.
+  void set_external_loads(const std::vector<double>& per_block) {
+    detail::require(per_block.size() == shapes_.size() * (D + R), "external loads size",
+                    per_block.size(), "must be num_blocks * (D + R) (force, then moment)");
+    bool any = false;
+    for (double v : per_block) {
+      detail::require_finite("external load [N, N m]", v);
+      any = any || v != 0.0;
+    }
+    loads_.clear();
+    if (any)
+      for (double v : per_block)
+        loads_.push_back(static_cast<T>(v));
+  }
+  void clear_external_loads() { loads_.clear(); }
+  bool has_external_loads() const { return !loads_.empty(); }
+  /// External force on block b (0 without loads).
+  vec external_force(int b) const {
+    check_block(b);
+    vec f = vec::Zero();
+    if (!loads_.empty())
+      for (int d = 0; d < D; ++d)
+        f(d) = static_cast<double>(loads_[idx(b) * (D + R) + idx(d)]);
+    return f;
+  }
+  /// External moment on block b about its centroid (0 without loads).
+  Eigen::Matrix<double, R, 1> external_moment(int b) const {
+    check_block(b);
+    Eigen::Matrix<double, R, 1> m = Eigen::Matrix<double, R, 1>::Zero();
+    if (!loads_.empty())
+      for (int r = 0; r < R; ++r)
+        m(r) = static_cast<double>(loads_[idx(b) * (D + R) + idx(D + r)]);
+    return m;
+  }
+
+  /// Pore pressure at every lump point [Pa], num_contacts() * P values (contact-major), as the
+  /// joint_water effect sets it; a law that needs_context reads it in its point_context. Part of
+  /// the saved state; all zeros clears it.
+  void set_pore_pressures(const std::vector<double>& per_point) {
+    detail::require(per_point.size() == ci_.size() * P, "pore pressures size", per_point.size(),
+                    "must be num_contacts * points per contact");
+    bool any = false;
+    for (double v : per_point) {
+      detail::require(std::isfinite(v) && v >= 0, "pore pressure [Pa]", v, "must be finite, >= 0");
+      any = any || v != 0.0;
+    }
+    pore_.clear();
+    if (any)
+      for (double v : per_point)
+        pore_.push_back(static_cast<T>(v));
+  }
+  void clear_pore_pressures() { pore_.clear(); }
+  bool has_pore_pressures() const { return !pore_.empty(); }
+  /// Pore pressure at lump point k of contact c [Pa] (0 where none is set).
+  double point_pore_pressure(int c, int k) const {
+    return pore_.empty() ? 0.0 : static_cast<double>(pore_[idx(c) * P + idx(k)]);
+  }
   /// Fixes every DOF of block b.
   void fix(int b) { constrain(b, dof_all); }
   /// Fixes the DOFs in `mask` (bits of fdem::dof) of block b, in addition to those fixed.
@@ -317,11 +384,14 @@ public:
 
   // --- energy
   struct energy_terms {
+    /// `gravity`: the potential of gravity and of the external loads (constant forces: -F.u -
+    /// M.theta, small rotations as the model's kinematics).
     double kinetic = 0, strain = 0, gravity = 0;
     double total() const { return kinetic + strain + gravity; }
   };
   /// Kinetic energy (dynamic masses), elastic energy stored in the springs and the potential of
-  /// gravity relative to the initial configuration, over active blocks and contacts.
+  /// gravity and the external loads relative to the initial configuration, over active blocks
+  /// and contacts.
   /// During a run the terms are not all of one instant: the kinetic energy is that of the
   /// half-step velocities, the normal springs are at the current displacements, and the shear
   /// springs (stored incrementally) at the displacements of the last force evaluation, one step
@@ -335,6 +405,15 @@ public:
       if (active_[b])
         for (int d = 0; d < D; ++d)
           e.gravity -= static_cast<double>(cst_[b].weight[d]) * static_cast<double>(kin_[b].u[d]);
+    if (!loads_.empty())
+      for (std::size_t b = 0; b < kin_.size(); ++b)
+        if (active_[b]) {
+          const T* l = loads_.data() + b * (D + R);
+          for (int d = 0; d < D; ++d)
+            e.gravity -= static_cast<double>(l[d]) * static_cast<double>(kin_[b].u[d]);
+          for (int r = 0; r < R; ++r)
+            e.gravity -= static_cast<double>(l[D + r]) * static_cast<double>(kin_[b].th[r]);
+        }
     for (int c : active_contacts_) {
       const auto& m = materials_[idx(cmat_[idx(c)])];
       for (int k = 0; k < P; ++k) {
@@ -398,6 +477,10 @@ public:
     /// force on block j (D) and its moment about the patch centroid (R).
     T *out_f, *out_m;
     T* acc; ///< per block: force and moment sums (the stepper's scratch), D + R per block
+    /// Per block: external force and moment (D + R), added with the weight; null without loads.
+    const T* load;
+    /// Per lump point: pore pressure [Pa] for laws that need_context; null where none is set.
+    const T* pore;
     const material_coeffs<T>* materials;
     const std::int32_t *active_contacts, *free_blocks, *list_offset, *list_entry;
     /// The sweep: active contacts [own_offset[b], own_offset[b + 1]) are those whose earlier
@@ -423,6 +506,8 @@ public:
     h.out_f = out_f_.data();
     h.out_m = out_m_.data();
     h.acc = acc_.data();
+    h.load = loads_.empty() ? nullptr : loads_.data();
+    h.pore = pore_.empty() ? nullptr : pore_.data();
     h.materials = materials_.data();
     h.active_contacts = active_contacts_.data();
     h.free_blocks = free_blocks_.data();
@@ -752,6 +837,9 @@ private:
   std::vector<std::uint8_t> active_;
   std::vector<double> mass_scale_, real_mass_, real_inertia_, measure_, min_dim_, omega2_;
   Eigen::Vector3d gravity_ = Eigen::Vector3d(0, 0, -9.81);
+  detection_options detection_{};
+  std::vector<T> loads_; ///< external loads, D + R per block; empty = none
+  std::vector<T> pore_;  ///< pore pressure per lump point; empty = none
   double mean_weight_ = 0.0;
   // contacts
   std::vector<std::int32_t> ci_, cj_, cmat_;
@@ -774,15 +862,23 @@ template <class Space, class T> struct model_state {
   std::vector<unsigned> fixed;
   double time = 0.0;
   long steps = 0;
+  std::vector<T> loads; ///< external loads (empty = none), as model::set_external_loads
+  std::vector<T> pore;  ///< pore pressures (empty = none), as model::set_pore_pressures
 };
 
 template <class Space, class T> model_state<Space, T> model<Space, T>::save() const {
-  return {kin_, origin_, fs_, flags_, active_, fixed_, time_, steps_};
+  return {kin_, origin_, fs_, flags_, active_, fixed_, time_, steps_, loads_, pore_};
 }
 
 template <class Space, class T> void model<Space, T>::restore(const model_state<Space, T>& s) {
   detail::require(s.kin.size() == kin_.size() && s.fs.size() == fs_.size(),
                   "saved state block count", s.kin.size(), "does not belong to this model");
+  detail::require(s.loads.empty() || s.loads.size() == kin_.size() * (D + R),
+                  "saved state external loads size", s.loads.size(),
+                  "does not belong to this model");
+  detail::require(s.pore.empty() || s.pore.size() == ci_.size() * P,
+                  "saved state pore pressures size", s.pore.size(),
+                  "does not belong to this model");
   kin_ = s.kin;
   origin_ = s.origin;
   fs_ = s.fs;
@@ -791,6 +887,8 @@ template <class Space, class T> void model<Space, T>::restore(const model_state<
   fixed_ = s.fixed;
   time_ = s.time;
   steps_ = s.steps;
+  loads_ = s.loads;
+  pore_ = s.pore;
   update_constants();
   rebuild_lists();
 }
