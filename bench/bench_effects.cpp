@@ -1,11 +1,15 @@
 // What each effect costs: the whole step with each contact-law slot, damping policy and degree of
-// freedom switched on and off, and plane strain against 3D on the same cross-section. Each run
-// starts from the same state (saved after the model was built), 2 threads unless named.
+// freedom switched on and off, plane strain against 3D on the same cross-section, and the Sect.
+// 4.1 slope dry and with each load effect (water, earthquake, surcharge) and the law's point
+// context. Each run starts from the same state (saved after the model was built), 2 threads
+// unless named.
 #include "bench_common.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <string>
+#include <utility>
 
 namespace {
 
@@ -49,6 +53,18 @@ struct coulomb_no_cutoff {
 };
 using coulomb_custom = fdem::contact_law<coulomb_no_cutoff>;
 
+/// Stock Mohr-Coulomb that asks for the lump point's context (position, pore pressure) and
+/// ignores it: against mc_generic it prices building the context.
+struct mc_context_strength : fdem::mohr_coulomb<fdem::keep_cohesion> {
+  static constexpr bool needs_context = true;
+  template <int NS, class T, int D>
+  static void apply(const fdem::material_coeffs<T>& m, T area, T dun, T& fn, T* fs,
+                    std::uint8_t& flags, const fdem::point_context<T, D>&) {
+    fdem::mohr_coulomb<fdem::keep_cohesion>::apply<NS>(m, area, dun, fn, fs, flags);
+  }
+};
+using mc_context = fdem::contact_law<mc_context_strength>;
+
 struct scene {
   int nx, ny, nz;
   bool lock_rotation;
@@ -71,6 +87,63 @@ void slope_step(benchmark::State& state, double spacing) {
   auto sm = fdem::make_slope_model<fdem::plane_strain>(scene);
   fdem::dynamic_relaxation<mc_keep, fdem::local_damping> st;
   run_steps(state, sm.model, st, static_cast<int>(state.range(0)));
+}
+
+/// The load effects and the point context on the slope of slope_step.
+enum class slope_effect { dry, water, seismic, surcharge, all, context_law, context_generic };
+
+/// The slope at `spacing` with `e`'s loads set (once: they are constant through a stage, so
+/// the step pays only their add per block): the water table at half the slope's height, kh 0.1
+/// and kv 0.05, a 20 kPa surcharge on the plateau's first 10 m.
+void slope_effect_step(benchmark::State& state, double spacing, slope_effect e) {
+  fdem::slope_scene scene;
+  scene.spacing = {spacing, spacing, spacing};
+  auto sm = fdem::make_slope_model<fdem::plane_strain>(scene);
+  auto& m = sm.model;
+  double z_lo = HUGE_VAL, z_hi = -HUGE_VAL, y_crest = HUGE_VAL;
+  for (int b = 0; b < m.num_blocks(); ++b)
+    for (const auto& v : m.shape(b).outline) {
+      z_lo = std::min(z_lo, v.y());
+      z_hi = std::max(z_hi, v.y());
+    }
+  for (int b = 0; b < m.num_blocks();
+       ++b) // the crest: the plateau's first point (the face is at -y)
+    for (const auto& v : m.shape(b).outline)
+      if (v.y() >= z_hi - 1e-9) y_crest = std::min(y_crest, v.x());
+  const auto water = fdem::joint_water::with(fdem::water_table::level(0.5 * (z_lo + z_hi)));
+  fdem::pseudo_static quake;
+  quake.kh = 0.1;
+  quake.kv = 0.05;
+  fdem::surcharge load;
+  load.pressures.push_back({y_crest, y_crest + 10.0, 20e3});
+  switch (e) {
+  case slope_effect::water:
+    fdem::apply_effects(m, 1, water);
+    break;
+  case slope_effect::seismic:
+    fdem::apply_effects(m, 1, quake);
+    break;
+  case slope_effect::surcharge:
+    fdem::apply_effects(m, 1, load);
+    break;
+  case slope_effect::all:
+  case slope_effect::context_law:
+  case slope_effect::context_generic:
+    fdem::apply_effects(m, 1, water, quake, load);
+    break;
+  case slope_effect::dry:
+    break;
+  }
+  if (e == slope_effect::context_law) {
+    fdem::dynamic_relaxation<mc_context, fdem::local_damping> st;
+    run_steps(state, m, st, static_cast<int>(state.range(0)));
+  } else if (e == slope_effect::context_generic) {
+    fdem::dynamic_relaxation<mc_generic, fdem::local_damping> st;
+    run_steps(state, m, st, static_cast<int>(state.range(0)));
+  } else {
+    fdem::dynamic_relaxation<mc_keep, fdem::local_damping> st;
+    run_steps(state, m, st, static_cast<int>(state.range(0)));
+  }
 }
 
 fdem::viscous_damping viscous() {
@@ -124,6 +197,24 @@ int main(int argc, char** argv) {
         ->Arg(1)
         ->Arg(2);
   }
+  // The load effects on the 1 m slope (2,949 blocks), 2 threads: dry (the same as
+  // slope_sect41/.../spacing_10dm) against each effect, and the law's point context.
+  const std::pair<const char*, slope_effect> effects[] = {
+      {"dry", slope_effect::dry},
+      {"water", slope_effect::water},
+      {"seismic", slope_effect::seismic},
+      {"surcharge", slope_effect::surcharge},
+      {"water+seismic+surcharge", slope_effect::all},
+      {"all+law:context", slope_effect::context_law},
+      {"all+law:generic_path", slope_effect::context_generic}};
+  for (const auto& [label, e] : effects)
+    benchmark::RegisterBenchmark(
+        (std::string("effects/slope_sect41/loads/spacing_10dm/") + label).c_str(),
+        &slope_effect_step, 1.0, e)
+        ->ArgName("threads")
+        ->UseRealTime()
+        ->Unit(benchmark::kMicrosecond)
+        ->Arg(2);
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   benchmark::RunSpecifiedBenchmarks();

@@ -591,3 +591,43 @@ TEST_CASE("effects: bad input is refused by name", "[effects][bad_input]") {
   // Nothing was set by a refused call.
   CHECK(!m.has_external_loads());
 }
+
+TEST_CASE("water under a sloping surface: the integrals over faces and joints are exact",
+          "[effects][water]") {
+  // A block entirely below the surface z_w = 3 + s y: the water's resultant on it is
+  // -gamma_w V grad(z_w - z) = gamma_w V (-s e_y + e_z) (the divergence theorem over the block;
+  // the base's lump points carry the linear pressure exactly), whatever form the surface takes.
+  const double s = 0.2, b = 2.0, h = 1.0, V = b * h;
+  const auto section = fdem::water_table::section({vec2(-10, 3 - 10 * s), vec2(10, 3 + 10 * s)});
+  {
+    fdem::model<fdem::plane_strain> m(block_on_base_2d(b, h), {joint(pl_phi, pl_c, pl_c)}, density);
+    m.fix(0);
+    fdem::apply_effects(m, 0, fdem::joint_water::with(section));
+    CHECK((m.external_force(1) - gamma_w * V * vec2(-s, 1)).norm() <= 1e-9 * gamma_w * V);
+  }
+  std::vector<double> z;
+  for (int j = 0; j < 3; ++j)
+    for (int i = 0; i < 3; ++i)
+      z.push_back(3 + s * (-10 + 10 * j));
+  for (const auto& w : {section, fdem::water_table::grid(-10, 10, 3, -10, 10, 3, z),
+                        fdem::water_table::surface([s](double, double y) { return 3 + s * y; })}) {
+    fdem::model<fdem::space_3d> m(block_on_base_3d(b, h, 1.0), {joint(pl_phi, pl_c, pl_c)},
+                                  density);
+    m.fix(0);
+    fdem::apply_effects(m, 0, fdem::joint_water::with(w));
+    INFO("water table kind " << static_cast<int>(w.type()));
+    CHECK((m.external_force(1) - gamma_w * V * vec3(0, -s, 1)).norm() <= 1e-9 * gamma_w * V);
+  }
+  // One table per stage: dry until from_stage, then the last table for every later stage.
+  fdem::joint_water staged;
+  staged.tables = {fdem::water_table::level(0.5), fdem::water_table::level(2.0)};
+  staged.from_stage = 1;
+  CHECK(!staged.acts_at(0));
+  CHECK(staged.table_at(1).at(0, 0) == 2.0);
+  CHECK(staged.table_at(7).at(0, 0) == 2.0);
+  // Drawn down to a floor at z = 1 in front of a face at y = 0, joining z_w at y = 4.
+  const auto d = section.drawn_down(0.0, 1.0, 4.0);
+  CHECK(d.at(0, -5) == 1.0);
+  CHECK(d.at(0, 2) == Approx(0.5 * (1.0 + 3 + 4 * s)));
+  CHECK(d.at(0, 8) == Approx(3 + 8 * s));
+}

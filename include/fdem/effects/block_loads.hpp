@@ -14,6 +14,16 @@
 
 namespace fdem {
 
+namespace detail {
+/// Effects that load by z (water, surcharge, pseudo-static) need gravity along -z; returns |g|.
+inline double vertical_gravity(const Eigen::Vector3d& g, const char* effect) {
+  require(std::abs(g.x()) <= 1e-12 * g.norm() && std::abs(g.y()) <= 1e-12 * g.norm() && g.z() < 0,
+          "gravity (x, y, z) [m/s^2]", g.transpose(),
+          (std::string("must point along -z for the ") + effect + " effect (z is up)").c_str());
+  return -g.z();
+}
+} // namespace detail
+
 /// Where one load item of an effect landed: the resultant asked for and the part placed on
 /// blocks (both magnitudes [N, or N/m in plane strain]), and on how many blocks. A load that
 /// touches no block has blocks == 0; one partly off the ground has placed < requested.

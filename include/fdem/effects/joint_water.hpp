@@ -10,7 +10,6 @@
 #include "fdem/detail/require.hpp"
 #include "fdem/effects/block_loads.hpp"
 #include "fdem/effects/face_pressure.hpp"
-#include "fdem/effects/pseudo_static.hpp"
 #include "fdem/effects/water_table.hpp"
 
 #include <Eigen/Core>

@@ -13,16 +13,6 @@
 
 namespace fdem {
 
-namespace detail {
-/// Effects that load by z (water, surcharge, pseudo-static) need gravity along -z.
-inline double vertical_gravity(const Eigen::Vector3d& g, const char* effect) {
-  require(std::abs(g.x()) <= 1e-12 * g.norm() && std::abs(g.y()) <= 1e-12 * g.norm() && g.z() < 0,
-          "gravity (x, y, z) [m/s^2]", g.transpose(),
-          (std::string("must point along -z for the ") + effect + " effect (z is up)").c_str());
-  return -g.z();
-}
-} // namespace detail
-
 /// A pseudo-static earthquake. On each free block of real mass m at a stage >= from_stage: the
 /// force m |g| (kh h + kv v) through its centroid, h the horizontal unit `direction`, v = +z (up)
 /// or -z with `kv_down`. The weight W = m |g| stays as it is: an upward kv leaves W (1 - kv) to

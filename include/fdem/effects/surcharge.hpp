@@ -6,7 +6,6 @@
 #include "fdem/blocks/block_shape.hpp"
 #include "fdem/detail/require.hpp"
 #include "fdem/effects/block_loads.hpp"
-#include "fdem/effects/pseudo_static.hpp"
 
 #include <Eigen/Core>
 

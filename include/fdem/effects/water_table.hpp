@@ -17,7 +17,8 @@
 
 namespace fdem {
 
-/// The water surface: its elevation z_w [m] above any plan position (x, y); z is up.
+/// The water surface: its elevation z_w [m] above any plan position (x, y); z is up. A default
+/// water_table is dry (no water anywhere).
 class water_table {
 public:
   enum class kind { level, section, grid, surface };
@@ -100,6 +101,24 @@ public:
                     "must differ from the daylight point's y (the plane is not vertical)");
     const Eigen::Vector2d top(crack_base.x(), crack_base.y() + crack_water_depth);
     return crack_base.x() > daylight.x() ? section({daylight, top}) : section({top, daylight});
+  }
+
+  /// A stage's surface drawn down to an excavation floor: z_floor in front of the face (y <=
+  /// y_face, the face being at -y of the rock), rising linearly from (y_face, z_floor) to join
+  /// this surface at y_join > y_face, this surface behind. Of a level or a section only.
+  water_table drawn_down(double y_face, double z_floor, double y_join) const {
+    detail::require(kind_ == kind::level || kind_ == kind::section, "water table kind",
+                    static_cast<int>(kind_), "drawn_down needs a level or a section polyline");
+    detail::require_finite("drawdown face y [m]", y_face);
+    detail::require_finite("drawdown floor z [m]", z_floor);
+    detail::require(std::isfinite(y_join) && y_join > y_face, "drawdown join y [m]", y_join,
+                    "must be greater than the face's y");
+    std::vector<Eigen::Vector2d> pts{{y_face, std::min(z_floor, at(0.0, y_face))},
+                                     {y_join, at(0.0, y_join)}};
+    if (kind_ == kind::section)
+      for (const auto& p : points_)
+        if (p.x() > y_join) pts.push_back(p);
+    return section(std::move(pts));
   }
 
   kind type() const { return kind_; }
