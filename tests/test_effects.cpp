@@ -52,7 +52,7 @@ fdem::model<fdem::plane_strain> block_on_plane() {
 namespace {
 
 /// Hoek & Bray's rigid block on a plane at psi under weight W, uplift U on its base, a
-/// pseudo-static kh W (out of the face, down the dip's direction) and kv W (up):
+/// pseudo-static kh W (out of the face, down the dip's direction) and kv W (up for kv > 0):
 ///   F = (c A + (W' cos psi - U - kh W sin psi) tan phi) / (W' sin psi + kh W cos psi),
 /// W' = (1 - kv) W. With kv = 0 it is the issue's closed form.
 double plane_closed_form(double W, double A, double U, double kh, double kv) {
@@ -87,7 +87,7 @@ TEST_CASE("block on a plane: uplift U and kh, kv by strength reduction against H
     double zw, kh, kv;
   };
   for (const trial t : {trial{-10, 0, 0}, trial{z_w, 0, 0}, trial{z_w, 0.1, 0}, trial{z_w, 0.2, 0},
-                        trial{z_w, 0.1, 0.1}}) {
+                        trial{z_w, 0.1, 0.1}, trial{z_w, 0.1, -0.1}}) {
     auto m = block_on_plane();
     fdem::joint_water water = fdem::joint_water::with(fdem::water_table::level(t.zw));
     water.free_faces = false;
@@ -564,6 +564,9 @@ TEST_CASE("effects: bad input is refused by name", "[effects][bad_input]") {
   q.kh = 0.1;
   q.kv = NAN;
   CHECK_THROWS_WITH(fdem::apply_effects(m, 0, q), Contains("pseudo_static.kv"));
+  q.kv = -1.0;
+  CHECK_THROWS_WITH(fdem::apply_effects(m, 0, q),
+                    Contains("pseudo_static.kv") && Contains("(-1, 1)"));
   q.kv = 0;
   q.direction = Eigen::Vector3d(1, 0, 0);
   CHECK_THROWS_WITH(fdem::apply_effects(m, 0, q), Contains("x = 0 in plane strain"));

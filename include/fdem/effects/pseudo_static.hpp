@@ -14,14 +14,13 @@
 namespace fdem {
 
 /// A pseudo-static earthquake. On each free block of real mass m at a stage >= from_stage: the
-/// force m |g| (kh h + kv v) through its centroid, h the horizontal unit `direction`, v = +z (up)
-/// or -z with `kv_down`. The weight W = m |g| stays as it is: an upward kv leaves W (1 - kv) to
-/// hold the block down, the case Hoek & Bray's plane failure takes (lem/).
+/// force m |g| (kh h + kv e_z) through its centroid, h the horizontal unit `direction`, kv > 0
+/// upward (as lem::seismic: the sense that lightens the block, leaving (1 - kv) W to hold it
+/// down, Hoek & Bray's plane failure), kv < 0 downward.
 struct pseudo_static {
   static constexpr const char* name = "pseudo_static";
-  double kh = 0.0;      ///< horizontal seismic coefficient, in [0, 1)
-  double kv = 0.0;      ///< vertical seismic coefficient, in [0, 1)
-  bool kv_down = false; ///< kv acts downward (adds to the weight) instead of upward
+  double kh = 0.0; ///< horizontal seismic coefficient, in [0, 1)
+  double kv = 0.0; ///< vertical seismic coefficient, in (-1, 1), positive upward
   /// Horizontal direction of the kh force in model axes (normalised here): out of the face by
   /// default, -y in the section frame; any azimuth in 3D (see azimuth()); x = 0 in plane strain.
   Eigen::Vector3d direction = Eigen::Vector3d(0, -1, 0);
@@ -33,13 +32,13 @@ struct pseudo_static {
     return {std::sin(angle), -std::cos(angle), 0.0};
   }
 
-  /// Throws invalid_parameter naming the field for kh or kv outside [0, 1) or NaN, and for a
-  /// direction that is not horizontal or is zero.
+  /// Throws invalid_parameter naming the field for kh outside [0, 1), kv outside (-1, 1), NaN,
+  /// and for a direction that is not horizontal or is zero.
   void validate() const {
     detail::require(std::isfinite(kh) && kh >= 0 && kh < 1, "pseudo_static.kh", kh,
                     "must be in [0, 1)");
-    detail::require(std::isfinite(kv) && kv >= 0 && kv < 1, "pseudo_static.kv", kv,
-                    "must be in [0, 1)");
+    detail::require(std::isfinite(kv) && kv > -1 && kv < 1, "pseudo_static.kv", kv,
+                    "must be in (-1, 1) (positive upward)");
     detail::require(direction.allFinite() && direction.head<2>().norm() > 0 &&
                         std::abs(direction.z()) <= 1e-12 * direction.norm(),
                     "pseudo_static.direction", direction.transpose(),
@@ -48,7 +47,7 @@ struct pseudo_static {
   }
 
   /// Whether it acts at `stage`.
-  bool acts_at(int stage) const { return stage >= from_stage && (kh > 0 || kv > 0); }
+  bool acts_at(int stage) const { return stage >= from_stage && (kh != 0 || kv != 0); }
 
   /// Adds the body forces of `stage` on the free blocks of `m` to `out`, with one note.
   template <class Model>
@@ -62,7 +61,7 @@ struct pseudo_static {
     if constexpr (D == 2)
       detail::require(std::abs(h.x()) <= 1e-12, "pseudo_static.direction", direction.transpose(),
                       "must have x = 0 in plane strain (the section is the y-z plane)");
-    const Eigen::Vector3d a = kh * h + (kv_down ? -kv : kv) * Eigen::Vector3d::UnitZ();
+    const Eigen::Vector3d a = kh * h + kv * Eigen::Vector3d::UnitZ();
     typename block_loads<typename Model::space>::vec unit;
     if constexpr (D == 2)
       unit = a.tail<2>();
