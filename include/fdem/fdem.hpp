@@ -33,6 +33,7 @@
 #include "fdem/geometry/polyhedron.hpp"
 #include "fdem/integrate/density_scaling.hpp"
 #include "fdem/integrate/dynamic_relaxation.hpp"
+#include "fdem/integrate/initial_state.hpp"
 #include "fdem/integrate/observers.hpp"
 #include "fdem/integrate/relax.hpp"
 #include "fdem/integrate/tilt.hpp"
