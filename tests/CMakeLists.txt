@@ -44,6 +44,7 @@ endfunction()
 fdem_add_test(test_version QUICK test_version.cpp)
 fdem_add_test(test_build_config QUICK test_build_config.cpp)
 fdem_add_test(test_lem QUICK test_lem.cpp)
+fdem_add_test(test_lem_effects QUICK test_lem_effects.cpp)
 fdem_add_test(test_geometry QUICK test_geometry.cpp)
 fdem_add_test(test_contacts QUICK test_contacts.cpp)
 fdem_add_test(test_incline QUICK test_incline.cpp)
@@ -61,7 +62,8 @@ fdem_add_test(test_bad_input test_bad_input.cpp)
 fdem_add_test(test_strength test_strength.cpp)
 fdem_add_test(test_plane_strain_vs_3d test_plane_strain_vs_3d.cpp)
 fdem_add_test(test_determinism test_determinism.cpp)
-fdem_add_test(test_slope COST 166 test_slope.cpp) # "march refinement ...": 166 s under ci (session 4)
+# test_slope's "march refinement ..." took 166 s under the ci preset (2026-12-19, ae8e533).
+fdem_add_test(test_slope COST 166 test_slope.cpp)
 fdem_add_test(test_factor_of_safety test_factor_of_safety.cpp)
 fdem_add_test(test_effects test_effects.cpp)
 fdem_add_test(test_fuzz_geometry test_fuzz_geometry.cpp)
@@ -75,6 +77,7 @@ target_compile_definitions(test_checkpoint
                            PRIVATE FDEM_CHECKPOINT_CHILD="$<TARGET_FILE:checkpoint_child>")
 fdem_add_test(test_vtk test_vtk.cpp)
 fdem_add_test(test_tilt test_tilt.cpp)
+fdem_add_test(test_initial_state test_initial_state.cpp)
 if(tomlplusplus_FOUND)
   fdem_add_test(test_scene_file test_scene_file.cpp)
   target_link_libraries(test_scene_file PRIVATE tomlplusplus::tomlplusplus)
@@ -143,6 +146,16 @@ add_test(NAME vtk_read_with_vtk
           ${CMAKE_CURRENT_BINARY_DIR}/vtk_cases)
 set_tests_properties(vtk_write_cases PROPERTIES FIXTURES_SETUP fdem_vtk_cases TIMEOUT 300)
 set_tests_properties(vtk_read_with_vtk PROPERTIES FIXTURES_REQUIRED fdem_vtk_cases TIMEOUT 300)
+
+# ---- the headers' layers and the umbrella header ----------------------------------------------
+# check_headers.py reads the layer order from docs/ARCHITECTURE.md ("## Layers": a header includes
+# only its own folder and the layers below it) and the opt-in headers from fdem/fdem.hpp's
+# leading comment (every other header must be in the umbrella).
+foreach(_check layers umbrella)
+  add_test(NAME headers.${_check}
+    COMMAND ${_fdem_python_vtk} ${CMAKE_CURRENT_SOURCE_DIR}/headers/check_headers.py
+            ${PROJECT_SOURCE_DIR} ${_check})
+endforeach()
 
 # ---- downstream consumers ----------------------------------------------------------------------
 # Both configure, build and run tests/downstream against this fdem: once through an install of

@@ -3,6 +3,8 @@
 #include "fdem/lem/plane_failure.hpp"
 #include "fdem/lem/polygon_wedge.hpp"
 
+#include "lem_test_support.hpp"
+
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -11,25 +13,17 @@
 
 using namespace fdem::lem;
 using Catch::Matchers::Contains;
+using lem_test::deg;
+using lem_test::thrown_message;
 
 namespace {
 
-constexpr double deg = 3.14159265358979323846 / 180.0;
 const joint_strength sect45_joint{0.2e6, 30 * deg}; // Sect. 4.5 / Table 1: c = 0.2 MPa, phi = 30
 constexpr double rock_unit_weight = 26.46e3;        // N/m^3
 
 // Round-off comparisons: every quantity here is a handful of trig calls and products of
 // O(1)..O(1e4) numbers, so 1e-12 relative leaves three orders of magnitude above double epsilon.
 constexpr double round_off = 1e-12;
-
-template <class F> std::string thrown_message(F&& f) {
-  try {
-    f();
-  } catch (const fdem::invalid_parameter& e) {
-    return e.what();
-  }
-  return "<no invalid_parameter thrown>";
-}
 
 } // namespace
 
@@ -46,7 +40,8 @@ TEST_CASE("Eq. 9 reproduces Table 1's LEM row", "[lem]") {
     CHECK(ds.reason.empty());
     CHECK(std::abs(ds.depth - printed[i]) <= 0.05 + 1e-9);
   }
-  // Table 1 prints 59 for 70 deg; Eq. 9 gives 59.550 m, so MODEL.md's 59.5 is the right rounding.
+  // Table 1 prints 59 for 70 deg; Eq. 9 gives 59.550 m, so docs/MODEL.md's 59.5 is the right
+  // rounding.
   const double at70 = critical_depth_triangle(70 * deg, sect45_joint, rock_unit_weight).depth;
   CHECK(at70 == Approx(59.54998).margin(1e-5));
   CHECK(std::abs(at70 - 59.0) > 0.5);

@@ -61,6 +61,15 @@ inline double number(const std::string& option, const std::string& text) {
   return v;
 }
 
+/// A comma-separated list option's values (number_list checked the text), in their order.
+inline std::vector<double> numbers(const std::string& option, const std::string& text) {
+  std::vector<double> out;
+  std::stringstream ss(text);
+  for (std::string t; std::getline(ss, t, ',');)
+    out.push_back(number(option, t));
+  return out;
+}
+
 // ---- scenes and DEM settings --------------------------------------------------------------------
 
 constexpr double unit_weight = fdem::presets::unit_weight; ///< gamma [N/m^3], Sect. 4.1
@@ -107,14 +116,16 @@ inline fdem::slope_scene sect41_scene(const dem_settings& d = {}, double c_mpa =
 }
 
 /// Runs a plan stage by stage like fdem::run_plan (depth 0 first: the unexcavated slope under
-/// gravity), never stopping at a failure, and calls `after(record, model)` after each stage.
+/// gravity, relaxed by `start`'s method), never stopping at a failure, and calls
+/// `after(record, model)` after each stage.
 template <class Space, class T, class After>
-std::vector<fdem::stage_record>
-run_stages(fdem::slope_model<Space, T>& sm, const fdem::excavation_plan& plan,
-           const fdem::relax_options& relax, int monitor, After&& after) {
+std::vector<fdem::stage_record> run_stages(fdem::slope_model<Space, T>& sm,
+                                           const fdem::excavation_plan& plan,
+                                           const fdem::relax_options& relax, int monitor,
+                                           After&& after, const fdem::initial_state& start = {}) {
   stepper st;
   std::vector<fdem::stage_record> out;
-  out.push_back(fdem::run_stage(sm, st, 0.0, fdem::cut{-1e300, 1e300}, relax, monitor));
+  out.push_back(fdem::run_start(sm, st, relax, start, monitor));
   after(out.back(), sm.model);
   for (const auto& stage : plan) {
     out.push_back(fdem::run_stage(sm, st, stage.depth, stage.region, relax, monitor));
@@ -212,6 +223,7 @@ dem_depth critical_depth_with(const fdem::slope_scene& s, const dem_settings& d,
   o.max_depth = max_depth;
   o.refine = d.march ? fdem::critical_depth_options::march : fdem::critical_depth_options::bisect;
   o.march_back = d.march_back;
+  o.start = d.start;
   o.relax.energy_window_steps = d.energy_window_steps;
   auto sm = build(s, d, o.relax);
   dem_depth out;
@@ -252,6 +264,16 @@ inline const char* parallel_help() {
          "thread until the threads run out of depths, then on the threads set free, or one "
          "after the other with every thread inside each (default auto: across with at least as "
          "many depths as threads; the depths do not depend on it)";
+}
+
+/// `--parallel auto|across|inside` into `mode` (example::run_jobs reads it).
+inline extra_option parallel_option(std::string* mode) {
+  return {"--parallel", parallel_help(), mode, one_of({"auto", "across", "inside"})};
+}
+
+/// `--damping local|adaptive` into `damping`.
+inline extra_option damping_option(std::string* damping) {
+  return {"--damping", damping_help(), damping, one_of({"local", "adaptive"})};
 }
 
 /// Runs `job(i)` for every i in [0, n), the largest `cost[i]` first: across the threads, each
