@@ -179,9 +179,9 @@ template <class Space> void check_start(bool cracks) {
   REQUIRE(calm.points > 0);
   // Exact: with the joints elastic first, a point breaks only under the static field's tension.
   CHECK(calm.broken_in_compression == 0);
-  // The contrast: gravity at once tears points that the static field compresses; a quarter of
-  // the set is far below what it does (most of the set, measured) and far above the none that
-  // the elastic start breaks there.
+  // The contrast: gravity at once tears points that the static field compresses (measured: 69
+  // of 120 in plane strain, 68 with the cracks, 132 of 240 in 3D); a quarter of the set is well
+  // below that and far above the none the elastic start breaks there.
   CHECK(sudden.broken_in_compression > calm.points / 4);
 }
 
