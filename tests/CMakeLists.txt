@@ -63,6 +63,7 @@ fdem_add_test(test_plane_strain_vs_3d test_plane_strain_vs_3d.cpp)
 fdem_add_test(test_determinism test_determinism.cpp)
 fdem_add_test(test_slope COST 166 test_slope.cpp) # "march refinement ...": 166 s under ci (session 4)
 fdem_add_test(test_factor_of_safety test_factor_of_safety.cpp)
+fdem_add_test(test_reinforcement test_reinforcement.cpp)
 fdem_add_test(test_fuzz_geometry test_fuzz_geometry.cpp)
 fdem_add_test(test_checkpoint test_checkpoint.cpp)
 # The program test_checkpoint kills mid-run and resumes (fork/exec).

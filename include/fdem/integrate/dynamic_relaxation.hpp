@@ -12,6 +12,7 @@
 #include "fdem/detail/require.hpp"
 #include "fdem/law/contact_law.hpp"
 #include "fdem/parallel/openmp.hpp"
+#include "fdem/reinforcement/link_kernel.hpp"
 
 #include <cmath>
 #include <cstdint>
@@ -85,6 +86,8 @@ public:
     const int window0 = window_;
     const bool fresh0 = fresh_;
     const T tdt = static_cast<T>(dt);
+    // Reinforcement links: chosen once per call, so a model without any steps today's code.
+    const bool links = h.links.n_live > 0;
     // The team: this thread's budget (a job runner may raise it between calls) or the OpenMP
     // setting. No result depends on it.
     const int team = parallel::region_threads();
@@ -95,30 +98,27 @@ public:
       const share sh = sweep_share(h);
       const int f0 = lower_index(h.free_blocks, 0, h.n_free_blocks, sh.blo);
       const int f1 = lower_index(h.free_blocks, f0, h.n_free_blocks, sh.bhi);
+      // This thread's part of the links [l0, l1): an even split, since each link writes only
+      // its own slot.
+      int l0 = 0, l1 = 0;
+      if (links) parallel::my_range(h.links.n_live, l0, l1);
       reset_sums<Space>(h, sh.blo, sh.bhi);
       FDEM_OMP(barrier)
       for (long s = 0; s < n; ++s) {
-        // Phase A: the contacts that reach into the next share, before it moves its blocks.
+        // Phase A: the contacts that reach into the next share, before it moves its blocks, and
+        // the links' forces from the state at the start of the step.
         if (sh.zone < sh.bhi)
           detail::contacts_reaching<Space>(h, law, tdt, h.own_offset[sh.zone], h.own_offset[sh.bhi],
                                            sh.bhi);
+        if (links) detail::link_forces<Space>(h.links, h.kin, l0, l1, tdt);
         FDEM_OMP(barrier)
         // Phase B: the sweep over this share's blocks. Contact forces are written out (out_f,
         // out_m) in the last step only: the blocks' sums need no copy, and it saves the bytes.
-        const bool last = s == n - 1;
-        if constexpr (Damping::kinetic) {
-          if (last)
-            sweep<Space, true, true>(h, tdt, sh, f0, diag, {ray, fresh0 && s == 0});
-          else
-            sweep<Space, true, false>(h, tdt, sh, f0, diag, {ray, fresh0 && s == 0});
-        } else {
-          if (!last)
-            sweep<Space, false, false>(h, tdt, sh, f0, diag, {ray, fresh0 && s == 0});
-          else if (diagnose)
-            sweep<Space, true, true>(h, tdt, sh, f0, diag, {ray, fresh0 && s == 0});
-          else
-            sweep<Space, false, true>(h, tdt, sh, f0, diag, {ray, fresh0 && s == 0});
-        }
+        const rayleigh_step rs{ray, fresh0 && s == 0};
+        if (links)
+          phase_b<Space, true>(h, tdt, sh, f0, diag, rs, s == n - 1, diagnose);
+        else
+          phase_b<Space, false>(h, tdt, sh, f0, diag, rs, s == n - 1, diagnose);
         FDEM_OMP(barrier)
         if constexpr (adaptive) {
           if ((window0 + s + 1) % damping.refresh_steps == 0) {
@@ -269,12 +269,34 @@ private:
     bool fresh;
   };
 
-  template <class Space, bool Record, bool Out, class Hot, class T>
+  /// Phase B with the sweep that records (diagnostics, kinetic damping) and writes contact
+  /// forces out only where the step needs it; `Links`: the blocks add their links' forces.
+  template <class Space, bool Links, class Hot, class T>
+  void phase_b(const Hot& h, T dt, const share& sh, int f0, double* diag, rayleigh_step rs,
+               bool last, bool diagnose) const {
+    if constexpr (Damping::kinetic) {
+      if (last)
+        sweep<Space, true, true, Links>(h, dt, sh, f0, diag, rs);
+      else
+        sweep<Space, true, false, Links>(h, dt, sh, f0, diag, rs);
+    } else {
+      if (!last)
+        sweep<Space, false, false, Links>(h, dt, sh, f0, diag, rs);
+      else if (diagnose)
+        sweep<Space, true, true, Links>(h, dt, sh, f0, diag, rs);
+      else
+        sweep<Space, false, true, Links>(h, dt, sh, f0, diag, rs);
+    }
+  }
+
+  template <class Space, bool Record, bool Out, bool Links, class Hot, class T>
   void sweep(const Hot& h, T dt, const share& sh, int fq, double* diag, rayleigh_step ray) const {
     for (int b = sh.blo; b < sh.bhi; b += chunk) {
       const int e = b + chunk < sh.bhi ? b + chunk : sh.bhi;
       detail::contacts_sweep_isa<Space, Out>(isa_, h, law, dt, h.own_offset[b], h.own_offset[e],
                                              e <= sh.zone ? h.n_blocks : sh.bhi);
+      // A block's links come after its contacts, in ascending link order.
+      if constexpr (Links) detail::add_link_sums<Space>(h.links, h.acc, b, e);
       const int fe = lower_index(h.free_blocks, fq, h.n_free_blocks, e);
       update_blocks<Space, Record>(h, dt, fq, fe, diag, ray);
       reset_sums<Space>(h, b, e);

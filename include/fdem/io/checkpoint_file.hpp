@@ -26,7 +26,7 @@
 namespace fdem::io {
 
 /// Version of the checkpoint layout; a file of another version is refused.
-constexpr std::uint32_t checkpoint_version = 2;
+constexpr std::uint32_t checkpoint_version = 3;
 
 /// 64-bit FNV-1a over bytes, continuing from `h`.
 inline std::uint64_t fnv1a(const void* data, std::size_t n,
@@ -268,6 +268,54 @@ inline std::optional<std::string> read_checkpoint(const std::string& path, const
 }
 
 /// Appends a model state (model::save()) to `w`.
+/// Appends the reinforcement links (definition and state) to `w`.
+template <class Space, class T>
+void put_links(byte_writer& w, const reinforcement_links<Space, T>& l) {
+  w.put(l.element);
+  w.put(l.bi);
+  w.put(l.bj);
+  w.put(l.joint);
+  w.put(l.kind);
+  w.put(l.t);
+  w.put(l.pi);
+  w.put(l.pj);
+  w.put(l.axis);
+  w.put(l.ka);
+  w.put(l.ks);
+  w.put(l.cap_a);
+  w.put(l.cap_s);
+  w.put(l.force);
+  w.put(l.flags);
+  w.put(l.installed);
+}
+/// Reads links written by put_links().
+template <class Space, class T> reinforcement_links<Space, T> get_links(byte_reader& r) {
+  reinforcement_links<Space, T> l;
+  l.element = r.get_vector<std::int32_t>();
+  l.bi = r.get_vector<std::int32_t>();
+  l.bj = r.get_vector<std::int32_t>();
+  l.joint = r.get_vector<std::int32_t>();
+  l.kind = r.get_vector<std::uint8_t>();
+  l.t = r.get_vector<T>();
+  l.pi = r.get_vector<T>();
+  l.pj = r.get_vector<T>();
+  l.axis = r.get_vector<T>();
+  l.ka = r.get_vector<T>();
+  l.ks = r.get_vector<T>();
+  l.cap_a = r.get_vector<T>();
+  l.cap_s = r.get_vector<T>();
+  l.force = r.get_vector<T>();
+  l.flags = r.get_vector<std::uint8_t>();
+  l.installed = r.get_vector<std::uint8_t>();
+  const std::size_t n = l.bi.size(), d = static_cast<std::size_t>(Space::dim);
+  if (l.element.size() != n || l.bj.size() != n || l.joint.size() != n || l.kind.size() != n ||
+      l.t.size() != n || l.pi.size() != n * d || l.pj.size() != n * d || l.axis.size() != n * d ||
+      l.ka.size() != n || l.ks.size() != n || l.cap_a.size() != n || l.cap_s.size() != n ||
+      l.force.size() != n * d || l.flags.size() != n)
+    r.corrupt();
+  return l;
+}
+
 template <class Space, class T> void put_state(byte_writer& w, const model_state<Space, T>& s) {
   w.put(s.kin);
   w.put(s.origin);
@@ -275,6 +323,7 @@ template <class Space, class T> void put_state(byte_writer& w, const model_state
   w.put(s.flags);
   w.put(s.active);
   w.put(s.fixed);
+  put_links(w, s.links);
   w.put(s.time);
   w.put(s.steps);
 }
@@ -288,6 +337,7 @@ template <class Space, class T> model_state<Space, T> get_state(byte_reader& r) 
   s.flags = r.get_vector<std::uint8_t>();
   s.active = r.get_vector<std::uint8_t>();
   s.fixed = r.get_vector<unsigned>();
+  s.links = get_links<Space, T>(r);
   s.time = r.get<double>();
   s.steps = r.get<long>();
   return s;
@@ -327,6 +377,19 @@ template <class Space, class T> std::uint64_t fingerprint(const model<Space, T>&
   const Eigen::Vector3d g = m.gravity();
   for (int d = 0; d < 3; ++d)
     mix(g(d));
+  mix(m.num_reinforcement());
+  for (int e = 0; e < m.num_reinforcement(); ++e) {
+    const auto& el = m.reinforcement(e);
+    for (int d = 0; d < Space::dim; ++d) {
+      mix(el.head(d));
+      mix(el.direction(d));
+    }
+    for (const double v : {el.length, el.bonded_length, el.spacing, el.axial_stiffness,
+                           el.axial_capacity, el.shear_stiffness, el.shear_capacity, el.pretension})
+      mix(v);
+    mix(el.install_stage);
+    mix(el.failure);
+  }
   byte_writer state;
   put_state(state, m.save());
   return fnv1a(state.bytes().data(), state.bytes().size(), h);

@@ -10,6 +10,10 @@
 #include "fdem/contact/patch.hpp"
 #include "fdem/detail/require.hpp"
 #include "fdem/law/point_state.hpp"
+#include "fdem/reinforcement/crossings.hpp"
+#include "fdem/reinforcement/element.hpp"
+#include "fdem/reinforcement/link_kernel.hpp"
+#include "fdem/reinforcement/links.hpp"
 #include "fdem/rockmass/generate.hpp"
 #include "fdem/rockmass/material.hpp"
 
@@ -281,6 +285,80 @@ public:
     return out;
   }
 
+  // --- reinforcement (bolts, cables, anchors): interactions other than face contacts
+  using element_type = reinforcement_element<Space>;
+  /// Adds an element (validated; installed by install_reinforcement at its stage); its index.
+  int add_reinforcement(const element_type& e) {
+    e.validate();
+    elements_.push_back(e);
+    links_.installed.resize(elements_.size(), 0);
+    return static_cast<int>(elements_.size()) - 1;
+  }
+  int num_reinforcement() const { return static_cast<int>(elements_.size()); }
+  const element_type& reinforcement(int e) const { return elements_[idx(e)]; }
+  bool reinforcement_installed(int e) const {
+    return idx(e) < links_.installed.size() && links_.installed[idx(e)];
+  }
+  /// Installs every element whose install stage is <= `stage` and that is not installed yet:
+  /// its links are made from its chords through the active blocks (initial geometry) and start
+  /// from its pretension, so it carries nothing from before. All or nothing: an element whose
+  /// head is off the rock, that leaves the rock or that crosses no joint is refused, naming it,
+  /// and none is installed. Returns the number installed.
+  int install_reinforcement(int stage) {
+    reinforcement_links<Space, T> next = links_;
+    next.installed.resize(elements_.size(), 0);
+    int n = 0;
+    for (std::size_t e = 0; e < elements_.size(); ++e) {
+      const auto& el = elements_[e];
+      if (next.installed[e] || el.install_stage > stage) continue;
+      const vec a = el.direction.normalized();
+      const auto chords =
+          chords_along<Space>(shapes_, active_, el.head, a, 1e-9 * std::max(1.0, el.length));
+      add_links(next, static_cast<int>(e), el, chords,
+                [this](int bi, int bj) { return contact_between(bi, bj); });
+      next.installed[e] = 1;
+      ++n;
+    }
+    if (n > 0) {
+      links_ = std::move(next);
+      compute_omega_bounds();
+      rebuild_lists();
+    }
+    return n;
+  }
+  /// The active contact between blocks a and b, or -1.
+  int contact_between(int a, int b) const {
+    for (int c : active_contacts_)
+      if ((ci_[idx(c)] == a && cj_[idx(c)] == b) || (ci_[idx(c)] == b && cj_[idx(c)] == a))
+        return c;
+    return -1;
+  }
+  /// Links: where installed elements couple two blocks (see reinforcement/links.hpp).
+  int num_links() const { return links_.size(); }
+  int link_element(int l) const { return links_.element[idx(l)]; }
+  int link_block_i(int l) const { return links_.bi[idx(l)]; } ///< the head side
+  int link_block_j(int l) const { return links_.bj[idx(l)]; }
+  /// The contact of the joint a crossing crosses (-1 for a tendon or where none is found).
+  int link_joint(int l) const { return links_.joint[idx(l)]; }
+  link_kind link_type(int l) const { return static_cast<link_kind>(links_.kind[idx(l)]); }
+  double link_distance(int l) const { return static_cast<double>(links_.t[idx(l)]); }
+  /// Where link l acts on its head-side block (a crossing: the crossing point).
+  vec link_position(int l) const { return vec_at(links_.pi, l); }
+  std::uint8_t link_flags(int l) const { return links_.flags[idx(l)]; }
+  /// Force of link l on its head-side block bi [N/m in plane strain; the other block gets its
+  /// opposite]; times the element's spacing for one bolt's force.
+  vec link_force(int l) const { return vec_at(links_.force, l); }
+  /// Axial force of one element at link l [N] (tension > 0).
+  double link_axial_force(int l) const {
+    return link_force(l).dot(vec_at(links_.axis, l)) *
+           elements_[idx(links_.element[idx(l)])].spacing;
+  }
+  /// Shear force of one element at link l [N] (its magnitude across the element).
+  double link_shear_force(int l) const {
+    const vec a = vec_at(links_.axis, l), f = link_force(l);
+    return (f - f.dot(a) * a).norm() * elements_[idx(links_.element[idx(l)])].spacing;
+  }
+
   // --- time step
   /// Upper bound of omega^2 for block b from its springs (Gershgorin-type bound over the
   /// mass-normalised stiffness, MODEL.md sect. 5): 2 sum k (1/m + (r x e)^T I^-1 (r x e)).
@@ -404,6 +482,7 @@ public:
     /// block is b; reach[b] is the largest block index that blocks 0..b share a contact with.
     const std::int32_t *own_offset, *reach;
     int n_active_contacts, n_free_blocks, n_blocks;
+    detail::links_hot<T> links; ///< the reinforcement's links (n_live 0: none to step)
   };
   hot hot_view() {
     hot h;
@@ -433,6 +512,24 @@ public:
     h.n_active_contacts = num_active_contacts();
     h.n_free_blocks = num_free_blocks();
     h.n_blocks = num_blocks();
+    auto& l = h.links;
+    l.bi = links_.bi.data();
+    l.bj = links_.bj.data();
+    l.kind = links_.kind.data();
+    l.pi = links_.pi.data();
+    l.pj = links_.pj.data();
+    l.axis = links_.axis.data();
+    l.ka = links_.ka.data();
+    l.ks = links_.ks.data();
+    l.cap_a = links_.cap_a.data();
+    l.cap_s = links_.cap_s.data();
+    l.force = links_.force.data();
+    l.moment = link_moment_.data();
+    l.flags = links_.flags.data();
+    l.live = link_live_.data();
+    l.offset = link_offset_.data();
+    l.entry = link_entry_.data();
+    l.n_live = static_cast<int>(link_live_.size());
     return h;
   }
   /// Mean weight of the free blocks (the unbalanced-force ratio's reference).
@@ -623,6 +720,26 @@ private:
         }
       }
     }
+    for (int l = 0; l < links_.size(); ++l) {
+      const vec a = vec_at(links_.axis, l);
+      const double ka = static_cast<double>(links_.ka[idx(l)]),
+                   ks = static_cast<double>(links_.ks[idx(l)]);
+      for (int side = 0; side < 2; ++side) {
+        const int b = side ? links_.bj[idx(l)] : links_.bi[idx(l)];
+        const vec r = (side ? vec_at(links_.pj, l) : vec_at(links_.pi, l)) - centroid(b);
+        kt[idx(b)] += ka + (D - 1) * ks;
+        if constexpr (D == 2) {
+          const vec t(a.y(), -a.x());
+          const double ln = -r.y() * a.x() + r.x() * a.y();
+          const double lt = -r.y() * t.x() + r.x() * t.y();
+          kr[idx(b)](0, 0) += ka * ln * ln + ks * lt * lt;
+        } else {
+          const auto basis = geometry::plane_basis(a);
+          const Eigen::Vector3d x = r.cross(a), y1 = r.cross(basis[0]), y2 = r.cross(basis[1]);
+          kr[idx(b)] += ka * x * x.transpose() + ks * (y1 * y1.transpose() + y2 * y2.transpose());
+        }
+      }
+    }
     omega2_.assign(shapes_.size(), 0.0);
     for (std::size_t b = 0; b < shapes_.size(); ++b) {
       Eigen::Matrix<double, R, R> inv_i;
@@ -738,7 +855,32 @@ private:
       own_offset_[b + 1] += own_offset_[b];
       reach_[b] = std::max({reach_[b], static_cast<std::int32_t>(b), b ? reach_[b - 1] : 0});
     }
+    rebuild_link_lists();
     update_mean_weight();
+  }
+
+  /// Live links (both blocks active) and each block's list of them, ascending, so that a block
+  /// adds its links in the same order whatever the thread count.
+  void rebuild_link_lists() {
+    const std::size_t n = shapes_.size();
+    link_live_.clear();
+    link_offset_.assign(n + 1, 0);
+    link_moment_.assign(idx(links_.size()) * 2 * R, T(0));
+    for (int l = 0; l < links_.size(); ++l) {
+      const int i = links_.bi[idx(l)], j = links_.bj[idx(l)];
+      if (!active_[idx(i)] || !active_[idx(j)]) continue;
+      link_live_.push_back(l);
+      ++link_offset_[idx(i) + 1];
+      ++link_offset_[idx(j) + 1];
+    }
+    for (std::size_t b = 0; b < n; ++b)
+      link_offset_[b + 1] += link_offset_[b];
+    link_entry_.assign(static_cast<std::size_t>(link_offset_[n]), 0);
+    std::vector<std::int32_t> fill(link_offset_.begin(), link_offset_.end() - 1);
+    for (int l : link_live_) {
+      link_entry_[idx(fill[idx(links_.bi[idx(l)])]++)] = 2 * l;
+      link_entry_[idx(fill[idx(links_.bj[idx(l)])]++)] = 2 * l + 1;
+    }
   }
 
   std::vector<shape_type> shapes_;
@@ -763,6 +905,11 @@ private:
   // lists
   std::vector<std::int32_t> active_contacts_, free_blocks_, list_offset_, list_entry_;
   std::vector<std::int32_t> own_offset_, reach_;
+  // reinforcement: definitions, links (saved state), the stepper's scratch and lists
+  std::vector<element_type> elements_;
+  reinforcement_links<Space, T> links_;
+  std::vector<T> link_moment_;
+  std::vector<std::int32_t> link_live_, link_offset_, link_entry_;
   double time_ = 0.0;
   long steps_ = 0;
 };
@@ -772,12 +919,13 @@ template <class Space, class T> struct model_state {
   std::vector<T> origin, fs;
   std::vector<std::uint8_t> flags, active;
   std::vector<unsigned> fixed;
+  reinforcement_links<Space, T> links; ///< installed elements and their links' state
   double time = 0.0;
   long steps = 0;
 };
 
 template <class Space, class T> model_state<Space, T> model<Space, T>::save() const {
-  return {kin_, origin_, fs_, flags_, active_, fixed_, time_, steps_};
+  return {kin_, origin_, fs_, flags_, active_, fixed_, links_, time_, steps_};
 }
 
 template <class Space, class T> void model<Space, T>::restore(const model_state<Space, T>& s) {
@@ -789,6 +937,12 @@ template <class Space, class T> void model<Space, T>::restore(const model_state<
   flags_ = s.flags;
   active_ = s.active;
   fixed_ = s.fixed;
+  // Links differ when the state is from before an installation (or after): the time-step
+  // bound counts their springs.
+  const bool links_changed = s.links.size() != links_.size();
+  links_ = s.links;
+  links_.installed.resize(elements_.size(), 0);
+  if (links_changed) compute_omega_bounds();
   time_ = s.time;
   steps_ = s.steps;
   update_constants();
