@@ -160,3 +160,268 @@ TEST_CASE("an anchored planar wedge: strength reduction against Hoek & Bray with
     }
   }
 }
+
+namespace {
+
+// A passive fully grouted bolt at 45 deg through the block into the base, capacities per bolt
+// (spacing 1 m).
+element2 grouted_bolt(double capacity, fdem::reinforcement_failure failure) {
+  element2 e;
+  e.name = "bolt";
+  e.head = Eigen::Vector2d(-0.6, blk_h);
+  e.direction = Eigen::Vector2d(1, -1);
+  e.length = 2.0;
+  e.bonded_length = 2.0;
+  e.axial_stiffness = 5e7;
+  e.shear_stiffness = 2e7;
+  e.axial_capacity = capacity;
+  e.shear_capacity = capacity;
+  e.failure = failure;
+  return e;
+}
+
+fdem::relax_result relax_block(model2& m) {
+  stepper st;
+  fdem::relax_options o;
+  o.failure_distance = 0.05;
+  o.max_steps = 100000;
+  return fdem::relax(st, m, o);
+}
+
+} // namespace
+
+TEST_CASE("a passive bolt holds, yields at its capacity, or ruptures", "[reinforcement]") {
+  const serial_threads serial;
+  // The bare block fails (F = 0.89): its weight's drive down the plane exceeds the joint's
+  // strength by 3.3 kN/m.
+  const double W = density * g * blk_b * blk_h;
+  const double deficit =
+      W * std::sin(blk_psi) - blk_c * blk_b - W * std::cos(blk_psi) * std::tan(blk_phi);
+  REQUIRE(deficit > 3e3);
+  SECTION("strong enough: the block is held") {
+    auto m = block_model();
+    m.add_reinforcement(grouted_bolt(200e3, fdem::reinforcement_failure::yield));
+    REQUIRE(m.install_reinforcement(0) == 1);
+    REQUIRE(m.num_links() == 1);
+    CHECK(m.link_type(0) == fdem::link_kind::crossing);
+    CHECK(m.link_joint(0) >= 0); // the block/base contact
+    CHECK(m.link_distance(0) == Approx(std::sqrt(2.0)).epsilon(1e-12));
+    const auto r = relax_block(m);
+    INFO(r.reason);
+    CHECK(r.verdict == fdem::verdict::stable);
+    CHECK(!(m.link_flags(0) & fdem::link_yielding));
+    // The bolt carries the deficit: its force along the plane (axial and shear together) is at
+    // least what the joint cannot (it is more where its normal part lifts the block).
+    const Eigen::Vector2d f = m.link_force(0);
+    CHECK(f.x() > 0.99 * deficit);
+    CHECK(m.displacement(1).norm() < 1e-3);
+  }
+  SECTION("at its capacity it yields and the block slides") {
+    auto m = block_model();
+    const double cap = 1e3; // at most 1.6 kN/m of resistance along the plane: below the deficit
+    m.add_reinforcement(grouted_bolt(cap, fdem::reinforcement_failure::yield));
+    m.install_reinforcement(0);
+    const auto r = relax_block(m);
+    CHECK(r.verdict != fdem::verdict::stable);
+    CHECK(m.displacement(1).norm() > 0.05);
+    CHECK((m.link_flags(0) & fdem::link_yielding));
+    // Sliding at an angle to the bolt stretches and shears it without end: both at capacity.
+    CHECK(m.link_axial_force(0) == Approx(cap).epsilon(1e-9));
+    CHECK(m.link_shear_force(0) == Approx(cap).epsilon(1e-9));
+  }
+  SECTION("with the rupture option its force drops to zero") {
+    auto m = block_model();
+    m.add_reinforcement(grouted_bolt(1e3, fdem::reinforcement_failure::rupture));
+    m.install_reinforcement(0);
+    const auto r = relax_block(m);
+    CHECK(r.verdict != fdem::verdict::stable);
+    CHECK((m.link_flags(0) & fdem::link_ruptured));
+    CHECK(m.link_force(0).norm() == 0.0);
+    CHECK(m.displacement(1).norm() > 0.05);
+  }
+}
+
+TEST_CASE("an element installed at a later stage carries nothing from before", "[reinforcement]") {
+  const serial_threads serial;
+  auto m = block_model();
+  m.set_gravity(tilted_gravity(10 * pi / 180)); // stable on its own
+  auto e = anchor({-0.8, blk_h}, pi / 4, blk_h / std::sin(pi / 4) + 0.2, 5e3);
+  e.install_stage = 1;
+  e.axial_capacity = 2 * e.pretension;
+  m.add_reinforcement(e);
+  CHECK(m.install_reinforcement(0) == 0);
+  CHECK(m.num_links() == 0);
+  const auto before = m.save();
+  REQUIRE(relax_block(m).verdict == fdem::verdict::stable);
+  REQUIRE(m.displacement(1).norm() > 0); // settled under its weight
+  CHECK(m.install_reinforcement(1) == 1);
+  CHECK(m.reinforcement_installed(0));
+  CHECK(m.link_axial_force(0) == 5e3);    // the pretension, whatever the block did before
+  CHECK(m.install_reinforcement(1) == 0); // installed once
+  // A state from before the installation has no links; the later state brings them back.
+  const auto after = m.save();
+  m.restore(before);
+  CHECK(m.num_links() == 0);
+  CHECK(!m.reinforcement_installed(0));
+  m.restore(after);
+  CHECK(m.num_links() == 1);
+}
+
+namespace {
+
+// A train of 16 unit blocks on a tilted base, held by a horizontal grouted bolt through all of
+// them (15 joints) and three 45 deg bolts into the base; big enough for the stepper to split
+// the blocks between two threads.
+model2 train_model() {
+  std::vector<shape2> shapes{rect(-1, -1, 20, 0)};
+  for (int k = 0; k < 16; ++k)
+    shapes.push_back(rect(k, 0, k + 1, 1));
+  model2 m(shapes, {joint(blk_phi, 0.0, 0.0)}, density);
+  m.fix(0);
+  m.set_gravity(tilted_gravity(32 * pi / 180));
+  element2 e = grouted_bolt(20e3, fdem::reinforcement_failure::yield);
+  e.name = "tie";
+  e.head = Eigen::Vector2d(16, 0.5);
+  e.direction = Eigen::Vector2d(-1, 0);
+  e.length = e.bonded_length = 15.5;
+  m.add_reinforcement(e);
+  for (const double y : {2.2, 7.2, 12.2}) {
+    element2 b = grouted_bolt(2e3, fdem::reinforcement_failure::rupture);
+    b.name = "bolt at " + std::to_string(y);
+    b.head = Eigen::Vector2d(y, 1.0);
+    b.length = b.bonded_length = 2.0;
+    m.add_reinforcement(b);
+  }
+  REQUIRE(m.install_reinforcement(0) == 4);
+  return m;
+}
+
+template <class Model> std::string state_bytes(const Model& m) {
+  fdem::io::byte_writer w;
+  fdem::io::put_state(w, m.save());
+  return w.bytes();
+}
+
+} // namespace
+
+TEST_CASE("reinforcement: bitwise the same for 1 and 2 threads", "[reinforcement]") {
+  const int saved = fdem::parallel::max_threads();
+  std::string runs[2];
+  for (int threads = 1; threads <= 2; ++threads) {
+    fdem::parallel::set_threads(threads);
+    auto m = train_model();
+    // The tie crosses 15 joints; each 45 deg bolt its block's side joint and the base.
+    REQUIRE(m.num_links() == 15 + 3 * 2);
+    stepper st;
+    st.min_parallel_contacts = 0; // a team even for this small model
+    st.do_steps(m, 0.5 * m.stable_time_step(), 3000);
+    runs[threads - 1] = state_bytes(m);
+    // Some of the 45 deg bolts broke on the way: the rupture path is in the comparison.
+    int ruptured = 0;
+    for (int l = 0; l < m.num_links(); ++l)
+      ruptured += (m.link_flags(l) & fdem::link_ruptured) != 0;
+    CHECK(ruptured > 0);
+  }
+  fdem::parallel::set_threads(saved);
+  CHECK(runs[0] == runs[1]);
+}
+
+TEST_CASE("reinforcement state restarts exactly from save, restore and the checkpoint bytes",
+          "[reinforcement]") {
+  const serial_threads serial;
+  auto m = train_model();
+  stepper st;
+  const double dt = 0.5 * m.stable_time_step();
+  st.do_steps(m, dt, 500);
+  const auto mid = m.save();
+  fdem::io::byte_writer w;
+  fdem::io::put_state(w, mid);
+  st.do_steps(m, dt, 1000);
+  const auto straight = state_bytes(m);
+  // The stepper carries no state of its own under local damping: a fresh one continues alike.
+  m.restore(mid);
+  stepper st2;
+  st2.do_steps(m, dt, 1000);
+  CHECK(state_bytes(m) == straight);
+  fdem::io::byte_reader r(w.bytes(), "memory");
+  const auto read = fdem::io::get_state<fdem::plane_strain, double>(r);
+  CHECK(r.done());
+  m.restore(read);
+  stepper st3;
+  st3.do_steps(m, dt, 1000);
+  CHECK(state_bytes(m) == straight);
+}
+
+TEST_CASE("a strength-reduction search with an anchor resumes from its checkpoint",
+          "[reinforcement]") {
+  const serial_threads serial;
+  const std::string path = "test_reinforcement_fos.ckpt";
+  std::remove(path.c_str());
+  auto m = block_model();
+  m.add_reinforcement(anchor({-0.8, blk_h}, pi / 4, blk_h / std::sin(pi / 4) + 0.2, 8e3));
+  m.install_reinforcement(0);
+  stepper st;
+  fdem::fos_options o;
+  o.tolerance = 0.02;
+  o.relax.failure_distance = 0.1;
+  o.checkpoint = path;
+  const auto first = fdem::factor_of_safety(m, st, o);
+  REQUIRE(first.found);
+  // The model's state (its anchor's force included) is back as it was.
+  CHECK(m.link_axial_force(0) == 8e3);
+  // A finished search's file returns the same result; another anchor force is another model.
+  const auto again = fdem::factor_of_safety(m, st, o);
+  CHECK(again.fos == first.fos);
+  CHECK(again.trials == first.trials);
+  auto other = block_model();
+  other.add_reinforcement(anchor({-0.8, blk_h}, pi / 4, blk_h / std::sin(pi / 4) + 0.2, 9e3));
+  other.install_reinforcement(0);
+  CHECK_THROWS_WITH(fdem::factor_of_safety(other, st, o), Contains("another model"));
+  std::remove(path.c_str());
+}
+
+TEST_CASE("bad reinforcement elements are refused by name", "[reinforcement]") {
+  auto install = [](const element2& e) {
+    auto m = block_model();
+    m.add_reinforcement(e);
+    m.install_reinforcement(0);
+  };
+  const auto good = grouted_bolt(1e5, fdem::reinforcement_failure::yield);
+  auto e = good;
+  e.head = Eigen::Vector2d(5, 5);
+  CHECK_THROWS_WITH(install(e), Contains("bolt: head (5, 5) is outside the rock"));
+  e = good;
+  e.head = Eigen::Vector2d(3, 0);
+  e.direction = Eigen::Vector2d(0, -1);
+  e.length = e.bonded_length = 0.5;
+  CHECK_THROWS_WITH(install(e),
+                    Contains("element bolt crosses no joint") && Contains("lies in block 0"));
+  e = good;
+  e.head = Eigen::Vector2d(-0.8, 0.5);
+  e.direction = Eigen::Vector2d(1, 0);
+  e.length = e.bonded_length = 3;
+  CHECK_THROWS_WITH(install(e), Contains("element bolt leaves the rock at (1, 0.5)"));
+  e = good;
+  e.axial_capacity = 0;
+  CHECK_THROWS_WITH(install(e), Contains("axial_capacity [N] = 0") && Contains("(element bolt)"));
+  e = good;
+  e.shear_stiffness = -1;
+  CHECK_THROWS_WITH(install(e), Contains("shear_stiffness [N/m] = -1"));
+  e = good;
+  e.bonded_length = 2.5;
+  CHECK_THROWS_WITH(install(e),
+                    Contains("bonded_length [m] = 2.5") && Contains("must not exceed the length"));
+  e = good;
+  e.pretension = 10;
+  CHECK_THROWS_WITH(install(e), Contains("needs a free length"));
+  // All or nothing: a bad element leaves none installed.
+  auto m = block_model();
+  m.add_reinforcement(good);
+  auto off = good;
+  off.name = "off";
+  off.head = Eigen::Vector2d(5, 5);
+  m.add_reinforcement(off);
+  CHECK_THROWS_WITH(m.install_reinforcement(0), Contains("element off: head"));
+  CHECK(m.num_links() == 0);
+  CHECK(!m.reinforcement_installed(0));
+}

@@ -9,9 +9,19 @@
 #include <Eigen/Dense>
 
 #include <cmath>
+#include <sstream>
 #include <string>
 
 namespace fdem {
+
+namespace detail {
+/// A number as a message shows it (6 significant digits, no trailing zeros).
+inline std::string format_number(double v) {
+  std::ostringstream os;
+  os << v;
+  return os.str();
+}
+} // namespace detail
 
 /// What an element does past its capacity: hold it (perfectly plastic) or break and carry
 /// nothing from then on.
@@ -58,8 +68,9 @@ template <class Space> struct reinforcement_element {
                     direction.transpose(), ("must be finite and nonzero" + who).c_str());
     positive("reinforcement length [m]", length);
     positive("reinforcement bonded_length [m]", bonded_length);
-    detail::require(bonded_length <= length, "reinforcement bonded_length [m]", bonded_length,
-                    ("must not exceed the length, " + std::to_string(length) + " m" + who).c_str());
+    detail::require(
+        bonded_length <= length, "reinforcement bonded_length [m]", bonded_length,
+        ("must not exceed the length, " + detail::format_number(length) + " m" + who).c_str());
     positive("reinforcement spacing [m]", spacing);
     positive("reinforcement axial_stiffness [N/m]", axial_stiffness);
     positive("reinforcement axial_capacity [N]", axial_capacity);
@@ -67,10 +78,10 @@ template <class Space> struct reinforcement_element {
     positive("reinforcement shear_capacity [N]", shear_capacity);
     detail::require(std::isfinite(pretension) && pretension >= 0, "reinforcement pretension [N]",
                     pretension, ("must be finite and >= 0" + who).c_str());
-    detail::require(
-        pretension <= axial_capacity, "reinforcement pretension [N]", pretension,
-        ("must not exceed the axial_capacity, " + std::to_string(axial_capacity) + " N" + who)
-            .c_str());
+    detail::require(pretension <= axial_capacity, "reinforcement pretension [N]", pretension,
+                    ("must not exceed the axial_capacity, " +
+                     detail::format_number(axial_capacity) + " N" + who)
+                        .c_str());
     detail::require(pretension == 0 || free_length() > 0, "reinforcement pretension [N]",
                     pretension,
                     ("needs a free length (bonded_length < length): a fully grouted bolt is not "

@@ -80,7 +80,7 @@ void blocks_along(const reinforcement_element<Space>& e, const std::vector<chord
   if (!cur)
     throw invalid_parameter("fdem: " + who + ": head " + format_point(e.head) +
                             " is outside the rock (no block there or within " +
-                            std::to_string(reinforcement_head_tolerance) +
+                            detail::format_number(reinforcement_head_tolerance) +
                             " m of it along the element)");
   blocks.assign(1, cur->block);
   joints_at.clear();
@@ -95,8 +95,8 @@ void blocks_along(const reinforcement_element<Space>& e, const std::vector<chord
       const auto dir = e.direction.normalized();
       throw invalid_parameter("fdem: " + who + " leaves the rock at " +
                               format_point((e.head + cur->t_out * dir).eval()) + ", " +
-                              std::to_string(cur->t_out) + " m from its head (length " +
-                              std::to_string(e.length) + " m): shorten it or move its head");
+                              format_number(cur->t_out) + " m from its head (length " +
+                              format_number(e.length) + " m): shorten it or move its head");
     }
     joints_at.push_back(0.5 * (cur->t_out + next->t_in));
     blocks.push_back(next->block);
@@ -160,11 +160,11 @@ void add_links(reinforcement_links<Space, T>& links, int index,
   if (links.size() == before) {
     const std::string who = "reinforcement element " + (e.name.empty() ? "unnamed" : e.name);
     throw invalid_parameter("fdem: " + who + " crosses no joint" +
-                            (lf > 0 ? " (neither its free length, 0 to " + std::to_string(lf) +
-                                          " m, nor its bonded length)"
+                            (lf > 0 ? " (neither its free length, 0 to " +
+                                          detail::format_number(lf) + " m, nor its bonded length)"
                                     : std::string()) +
                             ": it lies in block " + std::to_string(blocks[0]) +
-                            " over its whole length of " + std::to_string(e.length) +
+                            " over its whole length of " + detail::format_number(e.length) +
                             " m, so it holds nothing; lengthen it or move it");
   }
 }
