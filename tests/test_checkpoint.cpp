@@ -224,7 +224,7 @@ TEST_CASE("checkpoints of another model, settings or version, and damaged ones, 
     fdem::io::write_file_atomic(ckpt, bad);
     auto again = checkpoint_scene::make();
     REQUIRE_THROWS_WITH(fdem::find_critical_depth(again, st, checkpoint_scene::options(ckpt)),
-                        Contains("has layout version 3, this fdem reads version 2"));
+                        Contains("has layout version 4, this fdem reads version 3"));
   }
   SECTION("a file that is not a checkpoint is refused") {
     fdem::io::write_file_atomic(ckpt, "depth,verdict\n0,stable\n");
