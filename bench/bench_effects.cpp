@@ -71,6 +71,30 @@ void slope_step(benchmark::State& state, double spacing) {
   run_steps(state, sm.model, st, static_cast<int>(state.range(0)));
 }
 
+/// The plane-strain 40 x 40 lattice with `state.range(1)` vertical grouted bolts from its top,
+/// each through 38 of its horizontal joints: the links' cost per step, read against bolts:0
+/// (us_per_step difference over the `links` counter).
+void bolted_section(benchmark::State& state) {
+  auto m = lattice<fdem::plane_strain, double>(1, 40, 40); // a copy: the cache keeps its own
+  m.restore(lattice_start<fdem::plane_strain, double>());
+  const int bolts = static_cast<int>(state.range(1));
+  for (int k = 0; k < bolts; ++k) {
+    fdem::reinforcement_element<fdem::plane_strain> e;
+    e.name = "bolt " + std::to_string(k);
+    e.head = Eigen::Vector2d(0.5 + 40.0 * k / bolts, 40.0);
+    e.direction = Eigen::Vector2d(0, -1);
+    e.length = e.bonded_length = 38.5;
+    e.axial_stiffness = 1e8;
+    e.shear_stiffness = 5e7;
+    e.axial_capacity = e.shear_capacity = 2e5;
+    m.add_reinforcement(e);
+  }
+  m.install_reinforcement(0);
+  fdem::dynamic_relaxation<mc_keep, fdem::local_damping> st;
+  run_steps(state, m, st, static_cast<int>(state.range(0)));
+  state.counters["links"] = m.num_links();
+}
+
 fdem::viscous_damping viscous() {
   fdem::viscous_damping v;
   v.mass_coefficient = 50.0; // [1/s]: any positive value costs the same
@@ -111,6 +135,12 @@ int main(int argc, char** argv) {
   add<fdem::plane_strain, mc_keep>("section_40x40/2d", scene{1, 40, 40, false}, local, {1, 2});
   add<space_3d, mc_keep>("section_40x40/3d_1_slice", scene{1, 40, 40, false}, local, {1, 2});
   add<space_3d, mc_keep>("section_40x40/3d_40_slices", cube, local, {1, 2});
+  // Reinforcement links on the 2D section: none, 10 and 40 bolts of 38 links each.
+  benchmark::RegisterBenchmark("effects/section_40x40/2d_bolted", &bolted_section)
+      ->ArgNames({"threads", "bolts"})
+      ->UseRealTime()
+      ->Unit(benchmark::kMicrosecond)
+      ->ArgsProduct({{1, 2}, {0, 10, 40}});
   // The paper's plane-strain slope (what table1, fig03 and the sweeps step).
   for (double h : {2.0, 1.0}) {
     const std::string name = "effects/slope_sect41/plane_strain/spacing_" +

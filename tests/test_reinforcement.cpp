@@ -7,6 +7,7 @@
 
 #include "fdem/integrate/relax.hpp"
 #include "fdem/io/checkpoint_file.hpp"
+#include "fdem/reinforcement/pattern.hpp"
 #include "fdem/stability/factor_of_safety.hpp"
 
 #include <catch2/catch.hpp>
@@ -424,4 +425,49 @@ TEST_CASE("bad reinforcement elements are refused by name", "[reinforcement]") {
   CHECK_THROWS_WITH(m.install_reinforcement(0), Contains("element off: head"));
   CHECK(m.num_links() == 0);
   CHECK(!m.reinforcement_installed(0));
+}
+
+TEST_CASE("a pattern: 4 rows of 6 m bolts at 2 m down the wedge's face", "[reinforcement]") {
+  const serial_threads serial;
+  auto m = wedge_model();
+  fdem::reinforcement_pattern p;
+  p.name = "face bolts";
+  p.element = grouted_bolt(250e3, fdem::reinforcement_failure::yield);
+  p.element.length = p.element.bonded_length = 6.0;
+  p.element.spacing = 2.0;
+  p.face_top = Eigen::Vector2d(wdg_h / std::tan(wdg_face), wdg_h);
+  p.face_toe = Eigen::Vector2d(0, 0);
+  p.rows = 4;
+  p.first_row = 1.0;
+  p.row_spacing = 2.0;
+  p.plunge = 15 * pi / 180;
+  const auto rows = fdem::expand_pattern(p, m);
+  REQUIRE(rows.size() == 4);
+  const Eigen::Vector2d down = (p.face_toe - p.face_top).normalized();
+  for (int k = 0; k < 4; ++k) {
+    const auto& e = rows[static_cast<std::size_t>(k)];
+    CHECK(e.name == "face bolts row " + std::to_string(k + 1));
+    CHECK((e.head - (p.face_top + (1.0 + 2.0 * k) * down)).norm() < 1e-12);
+    CHECK(e.direction.x() > 0); // into the rock, behind the face (+y here)
+    CHECK(std::atan2(-e.direction.y(), e.direction.x()) == Approx(p.plunge).epsilon(1e-12));
+    m.add_reinforcement(e);
+  }
+  REQUIRE(m.install_reinforcement(0) == 4);
+  REQUIRE(m.num_links() == 4); // each row crosses the sliding plane once
+  // The bare wedge slides (F = 0.88); the rows hold it.
+  const auto r = relax_block(m);
+  INFO(r.reason);
+  CHECK(r.verdict == fdem::verdict::stable);
+  for (int l = 0; l < 4; ++l)
+    CHECK(!(m.link_flags(l) & fdem::link_yielding));
+
+  auto off = p;
+  off.rows = 7; // the 7th row would be 13 m down an 11.5 m face
+  CHECK_THROWS_WITH(fdem::expand_pattern(off, m), Contains("pattern rows = 7") &&
+                                                      Contains("run off the face") &&
+                                                      Contains("(pattern face bolts)"));
+  auto air = p;
+  air.face_top = Eigen::Vector2d(-10, 20);
+  air.face_toe = Eigen::Vector2d(-12, 12);
+  CHECK_THROWS_WITH(fdem::expand_pattern(air, m), Contains("no rock behind it"));
 }
