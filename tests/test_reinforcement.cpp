@@ -7,6 +7,7 @@
 
 #include "fdem/integrate/relax.hpp"
 #include "fdem/io/checkpoint_file.hpp"
+#include "fdem/lem/hoek_bray_plane.hpp"
 #include "fdem/reinforcement/pattern.hpp"
 #include "fdem/stability/factor_of_safety.hpp"
 
@@ -153,6 +154,12 @@ TEST_CASE("an anchored planar wedge: strength reduction against Hoek & Bray with
       }
       const auto r = srm(m);
       const double want = lem_fos(W, wdg_psi, A, wdg_c, wdg_phi, T, theta);
+      // The library's Hoek & Bray plane failure on the same section agrees with the closed form.
+      fdem::lem::plane_failure_loads loads;
+      loads.anchor = {T, plunge, fdem::lem::anchor_mode::active};
+      const auto hb = fdem::lem::analyse_plane_failure({wdg_h, wdg_face, wdg_psi, 0.0},
+                                                       {wdg_c, wdg_phi}, density * g, loads);
+      CHECK(hb.sliding.factor_of_safety == Approx(want).epsilon(1e-12));
       INFO("plunge " << plunge_deg << " deg, T " << T << " N/m: DEM F " << r.fos << " ["
                      << r.stable_factor << ", " << r.failed_factor << "], LEM " << want << "; "
                      << r.reason);
