@@ -54,12 +54,12 @@ struct tension_crack {
   static tension_crack critical() { return {crack_placement::critical, 0.0}; }
 };
 
-/// The textbook's water: with a crack, water stands z_w = fill * z deep in it, pushes the block
-/// out of the face with V = gamma_w z_w^2 / 2 and, entering the plane at the crack's base, falls
-/// linearly to zero where the plane daylights, U = gamma_w z_w A / 2. Without a crack, the plane
-/// carries a triangle of pressure, zero at both ends and head fill * h / 2 at mid-length, h the
-/// height of the plane's exit above the toe: U = gamma_w fill h A / 4 (the slope drained at the
-/// toe and recharged at the exit, fill = 1 saturated).
+/// The textbook's water: with a crack, water stands z_w = fill times the crack's height in it,
+/// pushes the block out of the face with V = gamma_w z_w^2 / 2 and, entering the plane at the
+/// crack's base, falls linearly to zero where the plane daylights, U = gamma_w z_w A / 2. Without
+/// a crack, the plane carries a triangle of pressure, zero at both ends and head fill * h / 2 at
+/// mid-length, h the height of the plane's exit above the toe: U = gamma_w fill h A / 4 (the
+/// textbook's crackless distribution at fill = 1).
 struct plane_failure_water {
   double fill = 0.0;           ///< in [0, 1]
   double unit_weight = 9.81e3; ///< gamma_w (N/m^3)
@@ -335,6 +335,23 @@ inline plane_failure_result analyse_plane_failure(const plane_failure_slope& slo
     return detail::plane_failure_at(p, strength, unit_weight, loads, true,
                                     detail::crack_y_of(p, loads.crack));
   }
+}
+
+/// The textbook's section as a polygon (counter-clockwise, toe at the origin) for the polygon LEM
+/// or a DEM scene: rock from y = -base_depth (a strip in front of the toe) to `back_y` behind it,
+/// down to z = -base_depth, under the face and the upper slope.
+inline geometry::polygon plane_failure_section(const plane_failure_slope& slope, double base_depth,
+                                               double back_y) {
+  const detail::plane_section p = detail::make_plane_section(slope);
+  fdem::detail::require_positive("base_depth", base_depth);
+  fdem::detail::require(std::isfinite(back_y) && back_y > p.exit_y, "back_y", back_y,
+                        "must lie behind the plane's exit on the upper slope");
+  return {{-base_depth, -base_depth},
+          {back_y, -base_depth},
+          {back_y, detail::ground_z(p, back_y)},
+          {p.crest_y, p.height},
+          {0.0, 0.0},
+          {-base_depth, 0.0}};
 }
 
 /// The textbook's closed-form critical crack (drained, horizontal upper slope, no other loads).

@@ -31,12 +31,54 @@ inline Eigen::Vector3d upward_normal(const plane_orientation& p) {
           std::cos(p.dip)};
 }
 
+/// The plane_orientation of a plane with normal `n` (either sense, need not be unit): dip from
+/// the upward normal's tilt, dip direction from its horizontal part (0 for a horizontal plane).
+inline plane_orientation orientation_of(const Eigen::Vector3d& n) {
+  fdem::detail::require(n.allFinite() && n.norm() > 0.0, "normal", n.transpose(),
+                        "must be finite and non-zero");
+  const Eigen::Vector3d up = n.z() < 0.0 ? Eigen::Vector3d(-n.normalized()) : n.normalized();
+  const double horizontal = std::hypot(up.x(), up.y());
+  double direction = horizontal > 0.0 ? std::atan2(up.x(), up.y()) : 0.0;
+  if (direction < 0.0) direction += 2.0 * detail::pi;
+  return {std::atan2(horizontal, up.z()), direction};
+}
+
 /// The wedge's planes and size: the line of intersection of joint planes a and b daylights in the
 /// face at the origin and rises to the upper slope `height` metres above it (the textbook's H).
 struct wedge_slope {
   plane_orientation plane_a, plane_b, face, upper_slope;
   double height = 0.0; ///< vertical rise of the line of intersection across the wedge (m)
 };
+
+/// The wedge of a slope whose face rises `face_height` (m) above the point where the line of
+/// intersection daylights, measured straight up the face's dip line through that point to the
+/// crest: the line's rise to the upper slope, the textbook's H, follows (equal to face_height
+/// under a horizontal upper slope, higher under one that rises behind the crest).
+inline wedge_slope wedge_from_face_height(const plane_orientation& plane_a,
+                                          const plane_orientation& plane_b,
+                                          const plane_orientation& face,
+                                          const plane_orientation& upper_slope,
+                                          double face_height) {
+  fdem::detail::require_positive("face_height", face_height);
+  fdem::detail::require(std::isfinite(face.dip) && face.dip > 0.0 && face.dip <= 0.5 * detail::pi,
+                        "face.dip", face.dip, "must be a dip in (0, pi/2] rad");
+  const Eigen::Vector3d na = upward_normal(plane_a), nb = upward_normal(plane_b);
+  const Eigen::Vector3d nu = upward_normal(upper_slope);
+  const Eigen::Vector3d up_face(-std::sin(face.dip_direction) * std::cos(face.dip),
+                                -std::cos(face.dip_direction) * std::cos(face.dip),
+                                std::sin(face.dip));
+  const Eigen::Vector3d crest = up_face * (face_height / std::sin(face.dip));
+  Eigen::Vector3d line = na.cross(nb);
+  fdem::detail::require(line.norm() > 1e-9, "plane_b", line.norm(),
+                        "must not be parallel to plane_a: parallel planes form no wedge");
+  if (line.z() > 0.0) line = -line;
+  const double rate = -nu.dot(line); // upward along the line, toward the upper slope
+  fdem::detail::require(rate > 1e-12, "line of intersection", line.transpose(),
+                        "must plunge more steeply than the upper slope in its own direction: "
+                        "otherwise it never meets the upper slope");
+  const double t = nu.dot(crest) / rate;
+  return {plane_a, plane_b, face, upper_slope, -line.z() * t};
+}
 
 /// The textbook's water: the wedge saturated, pressure zero along the traces of the planes on the
 /// face and the upper slope and greatest, fill * gamma_w H / 2, at the middle of the line of
@@ -68,7 +110,11 @@ struct wedge_loads {
   seismic_heading heading = seismic_heading::out_of_face;
   double heading_azimuth = 0.0; ///< rad, clockwise from north, for seismic_heading::azimuth
   wedge_anchor anchor;
-  Eigen::Vector3d external_force = Eigen::Vector3d::Zero(); ///< e.g. a surcharge's resultant (N)
+  /// uniform vertical pressure (Pa per square metre of plan) on the wedge's upper-slope face: a
+  /// surcharge spread over the whole top of the wedge; like external_force, no kh or kv on it
+  double surcharge_pressure = 0.0;
+  Eigen::Vector3d external_force =
+      Eigen::Vector3d::Zero(); ///< any other load, e.g. a line load (N)
 };
 
 /// How the wedge moves: along the line of intersection on both planes, on plane a or b alone
@@ -86,7 +132,8 @@ struct wedge_result {
   double volume = 0.0, weight = 0.0;
   double area_a = 0.0, area_b = 0.0;
   double water_force_a = 0.0, water_force_b = 0.0; ///< U_a, U_b
-  double normal_a = 0.0, normal_b = 0.0;           ///< effective normal forces in the mode found
+  double surcharge_force = 0.0; ///< the surcharge pressure times the top face's plan area (N)
+  double normal_a = 0.0, normal_b = 0.0; ///< effective normal forces in the mode found
   double driving_force = 0.0, resisting_force = 0.0;
   Eigen::Vector3d intersection = Eigen::Vector3d::Zero(); ///< unit, down the plunge
   double intersection_plunge = 0.0, intersection_trend = 0.0;
@@ -133,6 +180,7 @@ inline void require_wedge_inputs(const joint_strength& a, const joint_strength& 
   fdem::detail::require(std::isfinite(loads.anchor.plunge) &&
                             std::abs(loads.anchor.plunge) <= 0.5 * pi,
                         "anchor.plunge", loads.anchor.plunge, "must be in [-pi/2, pi/2] rad");
+  fdem::detail::require_non_negative("surcharge_pressure", loads.surcharge_pressure);
   fdem::detail::require(loads.external_force.allFinite(), "external_force",
                         loads.external_force.transpose(), "must be finite");
 }
@@ -213,6 +261,9 @@ inline wedge_result analyse_wedge(const wedge_slope& slope, const joint_strength
   r.water_force_a = peak * r.area_a / 3.0;
   r.water_force_b = peak * r.area_b / 3.0;
 
+  const Eigen::Vector3d& top = r.vertices[1];
+  const Eigen::Vector3d top_normal = (r.vertices[2] - top).cross(r.vertices[3] - top);
+  r.surcharge_force = loads.surcharge_pressure * 0.5 * std::abs(top_normal.z());
   Eigen::Vector3d heading = detail::horizontal(slope.face.dip_direction);
   if (loads.heading == seismic_heading::azimuth)
     heading = detail::horizontal(loads.heading_azimuth);
@@ -226,7 +277,8 @@ inline wedge_result analyse_wedge(const wedge_slope& slope, const joint_strength
   const Eigen::Vector3d passive = active ? Eigen::Vector3d::Zero() : anchor;
   r.active_force = loads.seismic.kh * r.weight * heading +
                    Eigen::Vector3d(0.0, 0.0, -(1.0 - loads.seismic.kv) * r.weight) +
-                   r.water_force_a * na + r.water_force_b * nb + loads.external_force +
+                   r.water_force_a * na + r.water_force_b * nb + loads.external_force -
+                   r.surcharge_force * Eigen::Vector3d::UnitZ() +
                    (active ? anchor : Eigen::Vector3d::Zero());
   const Eigen::Vector3d pressing = r.active_force + passive;
   const double scale = r.active_force.norm() + passive.norm();
@@ -242,6 +294,7 @@ inline wedge_result analyse_wedge(const wedge_slope& slope, const joint_strength
     r.sliding_direction = line;
     const double driving = r.active_force.dot(ri) / line.dot(ri);
     const double passive_share = -passive.dot(ri) / line.dot(ri);
+    detail::require_passive_share(passive_share, scale);
     // Both planes' friction goes in as the share beside cohesion: N' >= 0 is checked above.
     sliding_check c = detail::finish_sliding_check(
         0.0, driving, plane_a.cohesion * r.area_a + plane_b.cohesion * r.area_b, 0.0,
