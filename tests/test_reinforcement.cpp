@@ -10,6 +10,7 @@
 #include "fdem/lem/hoek_bray_plane.hpp"
 #include "fdem/reinforcement/pattern.hpp"
 #include "fdem/stability/factor_of_safety.hpp"
+#include "fdem/stability/reinforcement_design.hpp"
 
 #include <catch2/catch.hpp>
 
@@ -477,4 +478,30 @@ TEST_CASE("a pattern: 4 rows of 6 m bolts at 2 m down the wedge's face", "[reinf
   air.face_top = Eigen::Vector2d(-10, 20);
   air.face_toe = Eigen::Vector2d(-12, 12);
   CHECK_THROWS_WITH(fdem::expand_pattern(air, m), Contains("no rock behind it"));
+}
+
+TEST_CASE("design: the smallest anchor force for F = 1.5 against the LEM's", "[reinforcement]") {
+  const serial_threads serial;
+  const double W = density * g * blk_b * blk_h, theta = pi / 4;
+  auto m = block_model();
+  m.add_reinforcement(anchor({-0.8, blk_h}, theta, blk_h / std::sin(theta) + 0.2, 2e3));
+  m.install_reinforcement(0);
+  stepper st;
+  fdem::design_options o;
+  o.target = 1.5;
+  o.tolerance = 0.01;
+  o.fos.tolerance = 0.005;
+  o.fos.relax.failure_distance = 0.1;
+  const auto r = fdem::smallest_reinforcement(m, st, m.save(), o);
+  const double want = lem_force_for(1.5, W, blk_psi, blk_b, blk_c, blk_phi, theta);
+  INFO(r.reason << "; " << r.trials.size() << " trials, force " << r.force << " N/m, F " << r.fos
+                << ", LEM force " << want);
+  REQUIRE(r.found);
+  // F within 0.01 above the target, the force within 3 % of the LEM's: near F = 1.5 here dF/dT
+  // is 7e-5 per N/m (T = 12.3 kN/m), so 0.01 in F is 1.2 % in T; the strength reduction's
+  // bracket (0.005, test above: within 0.3 % of the LEM) adds the rest.
+  CHECK(r.fos >= 1.5);
+  CHECK(r.fos <= 1.5 + 0.01 + 0.005);
+  CHECK(std::abs(r.force / want - 1) < 0.03);
+  CHECK(m.reinforcement(0).axial_capacity == 2e3); // the model is untouched
 }

@@ -393,6 +393,28 @@ public:
     }
     return n;
   }
+  /// Scales element e's capacities and pretension by `k` (> 0), and those of its links if it is
+  /// installed (a tendon's force with its pretension: the anchor is locked at k times the load),
+  /// as a design search trying forces does; forces past the new capacity are capped by the next
+  /// step's kernel.
+  void scale_reinforcement(int e, double k) {
+    detail::require(e >= 0 && e < num_reinforcement(), "reinforcement element index", e,
+                    "is out of range");
+    detail::require(std::isfinite(k) && k > 0, "reinforcement scale", k, "must be finite and > 0");
+    auto& el = elements_[idx(e)];
+    el.axial_capacity *= k;
+    el.shear_capacity *= k;
+    el.pretension *= k;
+    for (int l = 0; l < links_.size(); ++l) {
+      if (links_.element[idx(l)] != e) continue;
+      links_.cap_a[idx(l)] = static_cast<T>(static_cast<double>(links_.cap_a[idx(l)]) * k);
+      links_.cap_s[idx(l)] = static_cast<T>(static_cast<double>(links_.cap_s[idx(l)]) * k);
+      if (links_.kind[idx(l)] == static_cast<std::uint8_t>(link_kind::tendon))
+        for (int d = 0; d < D; ++d)
+          links_.force[idx(l) * D + idx(d)] =
+              static_cast<T>(static_cast<double>(links_.force[idx(l) * D + idx(d)]) * k);
+    }
+  }
   /// The active contact between blocks a and b, or -1.
   int contact_between(int a, int b) const {
     for (int c : active_contacts_)
