@@ -41,7 +41,7 @@ fdem_add_example(stage_steps stage_steps.cpp) # steps per stage by damping polic
 if(tomlplusplus_FOUND)
   fdem_add_example(fdem_runner runner/main.cpp runner/cmd_check.cpp runner/cmd_run.cpp
                    runner/cmd_critical_depth.cpp runner/cmd_tilt.cpp runner/cmd_fos.cpp
-                   runner/cmd_probability.cpp)
+                   runner/cmd_probability.cpp runner/cmd_design.cpp)
   target_link_libraries(fdem_runner PRIVATE tomlplusplus::tomlplusplus)
   # One TU (a unity build): the seven share runner_support.hpp's and the scene headers'
   # instantiations, which each would otherwise compile again (ci preset: 53-73 CPU-s for the
@@ -134,6 +134,33 @@ if(FDEM_BUILD_TESTS)
       run ${test_scenes}/bad_combination.toml)
     fdem_runner_test(check.bad_memory 2 "the domain would hold about [0-9]+ blocks, above the limit"
       check ${test_scenes}/bad_memory.toml)
+    # Reinforcement: the elements and the joints each crosses; a run writes each link's forces;
+    # bad elements are refused by name, nothing written.
+    set(FDEM_RUNNER_TEST_EXTRA
+      "-DEXPECT_STDOUT=reinforcement +5 elements, 5 links.*anchor: head.*free length \\(tendon\\).*face bolts row 4.*crosses joint set 'bedding'")
+    fdem_runner_test(check.bolted_wedge 0 "" check ${test_scenes}/bolted_wedge.toml)
+    set(FDEM_RUNNER_TEST_EXTRA "-DEXPECT_STDOUT=stable.*reinforcement.csv")
+    fdem_runner_test(run.bolted_wedge 0 "" run ${test_scenes}/bolted_wedge.toml)
+    set(FDEM_RUNNER_TEST_EXTRA "")
+    set(FDEM_RUNNER_TEST_EXTRA "-DEXPECT_STDOUT=F 1\\.5[0-2][0-9]* >= 1\\.5 at .*design.json")
+    fdem_runner_test(design.bolted_wedge 0 "" design ${test_scenes}/bolted_wedge.toml --target 1.5)
+    set(FDEM_RUNNER_TEST_EXTRA "")
+    fdem_runner_test(run.bad_bolt_head 2 "element anchor: head \\(-3, 5\\) is outside the rock"
+      run ${test_scenes}/bad_bolt_head.toml)
+    fdem_runner_test(run.bad_bolt_no_joint 2 "element anchor crosses no joint \\(neither its free length"
+      run ${test_scenes}/bad_bolt_no_joint.toml)
+    fdem_runner_test(run.bad_bolt_capacity 2
+      "bad_bolt_capacity.toml:34:21: bolts\\[2\\].axial_capacity_kn = 0 is invalid: must be > 0 kN"
+      run ${test_scenes}/bad_bolt_capacity.toml)
+    fdem_runner_test(run.bad_bolt_stiffness 2
+      "bolts\\[2\\].shear_stiffness_mn_per_m = -5 is invalid: must be > 0 MN/m"
+      run ${test_scenes}/bad_bolt_stiffness.toml)
+    fdem_runner_test(run.bad_bolt_bonded 2
+      "bolts\\[1\\].bonded_length_m = 6.5 is invalid: must not exceed length_m = 5.5 m"
+      run ${test_scenes}/bad_bolt_bonded.toml)
+    fdem_runner_test(run.bad_bolt_pattern 2
+      "bolts\\[2\\].pattern\\[1\\].rows = 7 is invalid: runs off the face: the last row would be 13 m down a face of 11.547"
+      run ${test_scenes}/bad_bolt_pattern.toml)
     fdem_runner_test(check.missing_file 2 "File does not exist" check ${test_scenes}/none.toml)
     fdem_runner_test(check.threads_abc 2 "--threads: 'abc' is not a thread count"
       check ${scenes}/sect41.toml --threads abc)

@@ -45,6 +45,28 @@ template <class Space> void report(const fdem::io::scene_document& doc, const ru
   row("search") << "step " << s.search.step << " m, resolution " << s.search.resolution << " m, "
                 << (s.search.march ? "march back " + std::to_string(s.search.march_back) : "bisect")
                 << "\n";
+  if (m.num_reinforcement() > 0) {
+    // Every element installed at its stage on a copy (prepare() already refused a bad one).
+    const auto links = fdem::dry_run_scene_bolts(p.sm);
+    row("reinforcement") << m.num_reinforcement() << " elements, " << links.size() << " links\n";
+    for (int e = 0; e < m.num_reinforcement(); ++e) {
+      const auto& el = m.reinforcement(e);
+      os << "  " << el.name << ": head (" << el.head.x() << ", " << el.head.y() << ") m, plunge "
+         << std::atan2(-el.direction.y(), std::abs(el.direction.x())) * 180 / M_PI
+         << " deg, length " << el.length << " m (bonded " << el.bonded_length << " m), stage "
+         << el.install_stage << ", "
+         << (el.failure == fdem::reinforcement_failure::rupture ? "ruptures" : "yields") << " at "
+         << el.axial_capacity / 1e3 << " kN axial / " << el.shear_capacity / 1e3 << " kN shear\n";
+      for (const auto& l : links) {
+        if (l.element != e) continue;
+        os << "    " << (l.kind == "tendon" ? "free length (tendon) to " : "crosses joint set ")
+           << (l.joint_material >= 0 ? "'" + bolt_log().set_name(l.joint_material) + "'"
+                                     : std::string(""))
+           << (l.kind == "tendon" ? "" : " at ") << l.distance << " m, blocks " << l.block_i
+           << " | " << l.block_j << "\n";
+      }
+    }
+  }
   os << std::setprecision(2) << std::fixed;
   row("check time") << ctx.clock.seconds() << " s\n";
   std::cout << os.str();

@@ -40,6 +40,8 @@ int search(const fdem::io::scene_document& doc, runner_context& ctx) {
   j.sub("result", result);
   j.sub("stages", stage_verdicts(r.history));
   j.num("wall_seconds", wall);
+  std::vector<std::string> bolt_files;
+  write_reinforcement(ctx, j, bolt_files);
   const std::string csv = write_result(ctx, "critical_depth.csv", stage_csv(r.history));
   const std::string js = write_result(ctx, "critical_depth.json", j.text() + "\n");
 
@@ -50,7 +52,9 @@ int search(const fdem::io::scene_document& doc, runner_context& ctx) {
   else
     os << "no critical depth: " << r.reason << "\n";
   os << "stages " << r.stages << ", steps " << r.steps << "\n";
-  print_report(os, wall, {csv, js});
+  std::vector<std::string> files{csv, js};
+  files.insert(files.end(), bolt_files.begin(), bolt_files.end());
+  print_report(os, wall, files);
   return r.found ? exit_ok : exit_no_answer;
 }
 

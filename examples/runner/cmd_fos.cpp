@@ -19,28 +19,6 @@ struct fos_request {
   double tolerance = NAN;
 };
 
-/// [fos]: tolerance, trials_per_round, expansion, max_factor, reduce_tensile, reduce_intact.
-fdem::fos_options read_fos_table(const fdem::io::scene_document& doc, const fos_request& rq) {
-  using range = fdem::io::value_range;
-  auto r = doc.extension("fos");
-  fdem::fos_options o;
-  o.tolerance = r.number("tolerance", o.tolerance, range::open_closed(0.0, 1.0));
-  o.trials_per_round = static_cast<int>(r.integer("trials_per_round", o.trials_per_round, 1, 64));
-  o.expansion = r.number("expansion", o.expansion, {1.0, 10.0, true, false});
-  o.max_factor = r.number("max_factor", o.max_factor, {1.0, 1e6, true, false});
-  o.reduce_tensile = r.boolean("reduce_tensile", o.reduce_tensile);
-  const bool reduce_intact = r.boolean("reduce_intact", true);
-  r.finish();
-  if (std::isfinite(rq.tolerance)) o.tolerance = rq.tolerance;
-  if (!reduce_intact) {
-    // General scenes put intact_rock after the sets' materials (tag = set count).
-    const int sets = static_cast<int>(doc.scene.sets.size());
-    for (int k = 0; k < sets; ++k)
-      o.materials.push_back(k);
-  }
-  return o;
-}
-
 /// The plan's stage index that `rq` asks for (0 = unexcavated).
 int target_stage(const fdem::scene& s, const fos_request& rq) {
   const auto plan = fdem::excavation_plan_of(s);
@@ -63,7 +41,7 @@ int target_stage(const fdem::scene& s, const fos_request& rq) {
 template <class Space, class Law, class Damping>
 int fos(const fdem::io::scene_document& doc, const fos_request& rq, runner_context& ctx) {
   const auto& s = doc.scene;
-  const fdem::fos_options base_opt = read_fos_table(doc, rq);
+  const fdem::fos_options base_opt = read_fos_table(doc, rq.tolerance);
   const int target = target_stage(s, rq);
   const auto plan = fdem::excavation_plan_of(s);
   progress_line line(ctx.quiet);
@@ -144,6 +122,8 @@ int fos(const fdem::io::scene_document& doc, const fos_request& rq, runner_conte
   j.sub("mechanism", mech);
   j.sub("stages", stage_verdicts(history));
   j.num("wall_seconds", wall);
+  std::vector<std::string> bolt_files;
+  write_reinforcement(ctx, j, bolt_files); // the stages up to the analysed equilibrium
   const std::string csv = write_result(ctx, "fos.csv", trials.text());
   const std::string js = write_result(ctx, "fos.json", j.text() + "\n");
 
@@ -156,7 +136,9 @@ int fos(const fdem::io::scene_document& doc, const fos_request& rq, runner_conte
   else
     os << "no factor of safety: " << r.reason << "\n";
   os << "trials " << r.trials << ", moving blocks " << r.failure.moving_blocks.size() << "\n";
-  print_report(os, wall, {csv, js});
+  std::vector<std::string> files{csv, js};
+  files.insert(files.end(), bolt_files.begin(), bolt_files.end());
+  print_report(os, wall, files);
   return r.found ? exit_ok : exit_no_answer;
 }
 

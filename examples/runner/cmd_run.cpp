@@ -32,6 +32,8 @@ int run(const fdem::io::scene_document& doc, runner_context& ctx, bool through) 
   j.integer("stages_planned", stages).integer("stages_run", static_cast<long long>(history.size()));
   j.sub("stages", stage_verdicts(history));
   j.num("wall_seconds", wall);
+  std::vector<std::string> bolt_files;
+  write_reinforcement(ctx, j, bolt_files);
   const std::string csv = write_result(ctx, "run.csv", stage_csv(history));
   const std::string js = write_result(ctx, "run.json", j.text() + "\n");
 
@@ -39,7 +41,9 @@ int run(const fdem::io::scene_document& doc, runner_context& ctx, bool through) 
   for (const auto& r : history)
     os << "depth " << r.depth << " m: " << fdem::to_string(r.relax.verdict) << " (" << r.relax.steps
        << " steps, " << r.relax.reason << ")\n";
-  print_report(os, wall, {csv, js});
+  std::vector<std::string> files{csv, js};
+  files.insert(files.end(), bolt_files.begin(), bolt_files.end());
+  print_report(os, wall, files);
   return undecided ? exit_no_answer : exit_ok;
 }
 

@@ -1,9 +1,10 @@
-// fdem: the scene-file runner. `fdem check|run|critical-depth|fos|tilt|probability SCENE
+// fdem: the scene-file runner. `fdem check|run|critical-depth|fos|design|tilt|probability SCENE
 // [--out DIR] [--threads N] [--quiet] [--vtk]`; docs/SCENES.md describes scene files, the README
 // what each writes. Exit codes: 0 an answer, 1 the model did not reach one, 2 bad input (nothing
 // written).
 #include "cmd_check.hpp"
 #include "cmd_critical_depth.hpp"
+#include "cmd_design.hpp"
 #include "cmd_fos.hpp"
 #include "cmd_probability.hpp"
 #include "cmd_run.hpp"
@@ -26,6 +27,7 @@ int main(int argc, char** argv) {
   runner::add_critical_depth_command(app, ctx, status);
   runner::add_tilt_command(app, ctx, status);
   runner::add_fos_command(app, ctx, status);
+  runner::add_design_command(app, ctx, status);
   runner::add_probability_command(app, ctx, status);
   try {
     app.parse(argc, argv);

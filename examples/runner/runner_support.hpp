@@ -11,6 +11,7 @@
 #include "fdem/io/scene_file.hpp"
 #include "fdem/parallel/openmp.hpp"
 #include "fdem/scene/build.hpp"
+#include "fdem/stability/factor_of_safety.hpp"
 #include "fdem/version.hpp"
 #if __has_include("fdem/io/vtk.hpp")
 #include "fdem/io/vtk.hpp"
@@ -170,8 +171,76 @@ template <class F> decltype(auto) dispatch(const fdem::scene& s, F&& f) {
       " is not compiled into this runner; compiled: " + combinations_list());
 }
 
+/// Each reinforcement link's forces and state at the end of every stage run (a process runs one
+/// subcommand, so one log): reinforcement.csv and the summary's "reinforcement".
+struct reinforcement_log {
+  example::csv rows{"order,depth_m,verdict,element,link,kind,joint_set,distance_m,y_m,z_m,"
+                    "axial_force_kn,shear_force_kn,state"};
+  int stages = 0, links = 0;
+  std::vector<std::string> set_names; ///< per material: the joint set's name, then intact rock
+  std::vector<std::string> last;      ///< per element of the last stage: "name: state, max |N| kN"
+
+  std::string set_name(int material) const {
+    return material >= 0 && material < static_cast<int>(set_names.size())
+               ? set_names[static_cast<std::size_t>(material)]
+               : "material " + std::to_string(material);
+  }
+  /// Names the scene's materials: its sets in order, then the intact rock.
+  void name_sets(const fdem::scene& s) {
+    set_names.clear();
+    for (const auto& j : s.sets)
+      set_names.push_back(j.name);
+    set_names.push_back("intact rock");
+  }
+  template <class Model> void record(const fdem::stage_record& r, const Model& m) {
+    if (m.num_links() == 0) return;
+    ++stages;
+    links = m.num_links();
+    last.assign(static_cast<std::size_t>(m.num_reinforcement()), "");
+    std::vector<double> peak(static_cast<std::size_t>(m.num_reinforcement()), 0.0);
+    std::vector<std::string> worst(static_cast<std::size_t>(m.num_reinforcement()), "elastic");
+    for (int l = 0; l < m.num_links(); ++l) {
+      const int e = m.link_element(l);
+      const auto& el = m.reinforcement(e);
+      const int joint = m.link_joint(l);
+      const std::string set = joint >= 0 ? set_name(m.contact_material(joint)) : "-";
+      const auto f = m.link_flags(l);
+      const bool removed = !m.is_active(m.link_block_i(l)) || !m.is_active(m.link_block_j(l));
+      const std::string state = removed                          ? "removed"
+                                : (f & fdem::link_ruptured) != 0 ? "ruptured"
+                                : (f & fdem::link_yielding) != 0 ? "yielding"
+                                : (f & fdem::link_slack) != 0    ? "slack"
+                                                                 : "elastic";
+      double y = 0, z = 0;
+      if constexpr (Model::D == 2) {
+        y = m.link_position(l).x();
+        z = m.link_position(l).y();
+      }
+      rows.row(stages, r.depth, fdem::to_string(r.relax.verdict), el.name, l,
+               m.link_type(l) == fdem::link_kind::tendon ? "tendon" : "crossing", set,
+               m.link_distance(l), y, z, m.link_axial_force(l) / 1e3, m.link_shear_force(l) / 1e3,
+               state);
+      const auto ue = static_cast<std::size_t>(e);
+      peak[ue] = std::max(peak[ue], std::abs(m.link_axial_force(l)) / 1e3);
+      if (state == "ruptured" || (state == "yielding" && worst[ue] != "ruptured"))
+        worst[ue] = state;
+    }
+    for (std::size_t e = 0; e < last.size(); ++e) {
+      std::ostringstream os;
+      os << m.reinforcement(static_cast<int>(e)).name << ": " << worst[e] << ", max |N| "
+         << std::setprecision(4) << peak[e] << " kN";
+      last[e] = os.str();
+    }
+  }
+};
+inline reinforcement_log& bolt_log() {
+  static reinforcement_log log;
+  return log;
+}
+
 /// The scene's model in Space, built with the scene's lump rule, density-scaled if asked.
 template <class Space> fdem::prepared_scene<Space> prepare(const fdem::scene& s) {
+  bolt_log().name_sets(s);
   switch (s.solver.lump_rule) {
   case fdem::solver_spec::gauss:
     return fdem::prepare_scene<Space>(s, fdem::gauss_rule{});
@@ -339,6 +408,29 @@ void write_vtk_state(const runner_context&, const std::string&, const Model&, do
                      const std::string&) {}
 #endif
 
+/// The scene's [fos] table over the defaults (`tolerance`, if finite, overrides its own):
+/// tolerance, trials_per_round, expansion, max_factor, reduce_tensile, reduce_intact.
+inline fdem::fos_options read_fos_table(const fdem::io::scene_document& doc, double tolerance) {
+  using range = fdem::io::value_range;
+  auto r = doc.extension("fos");
+  fdem::fos_options o;
+  o.tolerance = r.number("tolerance", o.tolerance, range::open_closed(0.0, 1.0));
+  o.trials_per_round = static_cast<int>(r.integer("trials_per_round", o.trials_per_round, 1, 64));
+  o.expansion = r.number("expansion", o.expansion, {1.0, 10.0, true, false});
+  o.max_factor = r.number("max_factor", o.max_factor, {1.0, 1e6, true, false});
+  o.reduce_tensile = r.boolean("reduce_tensile", o.reduce_tensile);
+  const bool reduce_intact = r.boolean("reduce_intact", true);
+  r.finish();
+  if (std::isfinite(tolerance)) o.tolerance = tolerance;
+  if (!reduce_intact) {
+    // General scenes put intact_rock after the sets' materials (tag = set count).
+    const int sets = static_cast<int>(doc.scene.sets.size());
+    for (int k = 0; k < sets; ++k)
+      o.materials.push_back(k);
+  }
+  return o;
+}
+
 /// The stage observer of a scene run (fdem::no_stage_observer's contract): moves the progress
 /// line from stage to stage and, with --vtk, writes each stage's end state as a ParaView step.
 struct stage_reporter {
@@ -348,6 +440,7 @@ struct stage_reporter {
   void stage_starts(double depth) { line.stage_starts(depth); }
   template <class Model> void operator()(const fdem::stage_record& r, const Model& m) {
     line.stage_ends(r);
+    bolt_log().record(r, m);
     write_vtk_state(ctx, name, m, r.depth, fdem::to_string(r.relax.verdict));
   }
 };
@@ -502,6 +595,23 @@ inline json stage_verdicts(const std::vector<fdem::stage_record>& history) {
     a.add("", e.text());
   }
   return a;
+}
+
+/// Writes reinforcement.csv (every link at the end of every stage) and adds the summary's
+/// "reinforcement" entry; nothing when the scene has no installed element.
+inline void write_reinforcement(const runner_context& ctx, json& j,
+                                std::vector<std::string>& files) {
+  const auto& log = bolt_log();
+  if (log.stages == 0) return;
+  files.push_back(write_result(ctx, "reinforcement.csv", log.rows.text()));
+  json r = json::object();
+  r.integer("links", log.links).integer("stages_recorded", log.stages);
+  r.str("csv", "reinforcement.csv");
+  json last = json::array();
+  for (const auto& e : log.last)
+    last.add("", json::quote(e));
+  r.sub("last_stage", last);
+  j.sub("reinforcement", r);
 }
 
 } // namespace runner

@@ -7,6 +7,7 @@
 #include "fdem/damping/adaptive_damping.hpp"
 #include "fdem/damping/damping_policy.hpp"
 #include "fdem/excavation/scene_plan.hpp"
+#include "fdem/excavation/scene_reinforcement.hpp"
 #include "fdem/excavation/staged.hpp"
 #include "fdem/integrate/density_scaling.hpp"
 #include "fdem/integrate/dynamic_relaxation.hpp"
@@ -63,6 +64,11 @@ prepared_scene<Space, T> prepare_scene(const scene& s, const Rule& rule = Rule{}
   const auto t0 = std::chrono::steady_clock::now();
   relax_options relax = s.solver.relax;
   auto sm = build_scene_model<Space, T>(s, rule);
+  // The reinforcement: added, installed stage by stage on a copy (a bad element is refused
+  // here, before anything runs), and the elements of stage 0 installed before the scaling.
+  add_scene_bolts(sm);
+  dry_run_scene_bolts(sm);
+  sm.model.install_reinforcement(0);
   if (s.solver.density_scaling) relax.time_step = scale_density_to_quantile(sm.model);
   return {std::move(sm), relax,
           std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()};
@@ -80,7 +86,7 @@ std::vector<stage_record> run_stages(prepared_scene<Space, T>& p, Stepper& st,
   const auto& model = p.sm.model;
   auto stage = [&](double depth, const stage_region& region) {
     detail::announce_stage(observe, depth);
-    out.push_back(run_stage(p.sm, st, depth, region, p.relax));
+    out.push_back(run_stage(p.sm, st, depth, region, p.relax, -1, static_cast<int>(out.size())));
     detail::report_stage(observe, out.back(), model);
     return !stop_at_failure || out.back().relax.verdict == verdict::stable;
   };
@@ -110,9 +116,19 @@ template <class Space, class T, class Stepper, class Observer = no_stage_observe
 critical_depth_result critical_depth(prepared_scene<Space, T>& p, Stepper& st,
                                      Observer&& observe = Observer{}) {
   const scene& s = p.sm.scene;
-  if (s.excavation.kind != excavation_spec::polygons)
+  if (s.excavation.kind != excavation_spec::polygons) {
+    // The search bisects depths: there is no stage index to install a later element at.
+    for (int e = 0; e < p.sm.model.num_reinforcement(); ++e)
+      detail::require(p.sm.model.reinforcement(e).install_stage == 0, "reinforcement install_stage",
+                      p.sm.model.reinforcement(e).install_stage,
+                      ("must be 0 for a critical-depth search of columns or layers (it bisects "
+                       "depths; stages are only numbered for kind = \"polygons\" and fdem run), "
+                       "element " +
+                       p.sm.model.reinforcement(e).name)
+                          .c_str());
     return find_critical_depth(p.sm, st, search_options(s, p.relax),
                                std::forward<Observer>(observe));
+  }
   const auto t0 = std::chrono::steady_clock::now();
   critical_depth_result res;
   const auto history = run_stages(p, st, std::forward<Observer>(observe), true);

@@ -90,15 +90,20 @@ inline relax_options slope_relax_defaults(const scene& s, relax_options opt = {}
   return opt;
 }
 
-/// One stage: excavate `region` (a cut or a stage_region), start the stage, relax.
+/// One stage: excavate `region` (a cut or a stage_region), install the reinforcement of stage
+/// `install_stage` (>= 0; -1: none), start the stage, relax. Newly installed links with a fixed
+/// time step (density scaling) rescale the blocks whose own limit they bring below it.
 template <class SM, class Stepper, class Region>
 stage_record run_stage(SM& sm, Stepper& st, double depth, const Region& region,
-                       const relax_options& opt, int monitor = -1) {
+                       const relax_options& opt, int monitor = -1, int install_stage = -1) {
   detail::require(monitor >= -1 && monitor < sm.model.num_blocks(), "stage monitor block", monitor,
                   "must be -1 (none) or a block index of the model");
   stage_record r;
   r.depth = depth;
   r.removed = excavate(sm, region);
+  if (install_stage >= 0 && sm.model.num_reinforcement() > 0 &&
+      sm.model.install_reinforcement(install_stage) > 0 && opt.time_step > 0)
+    sm.model.scale_density_for(opt.time_step, opt.time_step_factor);
   sm.model.begin_stage();
   r.relax = relax(st, sm.model, slope_relax_defaults(sm.scene, opt));
   if (monitor >= 0) r.monitor_displacement = sm.model.displacement(monitor).norm();

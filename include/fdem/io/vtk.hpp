@@ -403,6 +403,74 @@ std::string faces_vtp(const model<Space, T>& m, const vtk_options& opt = {},
   return doc.finish();
 }
 
+/// The reinforcement as the text of a .vtp file of lines, one cell per link over the stretch of
+/// its element it stands for (a tendon: head to the start of the bond; a crossing: halfway to
+/// its neighbours, or to the bond's start and the element's tip): cell data element_id,
+/// link_id, kind (0 crossing, 1 tendon), axial_force_N (one element, tension > 0),
+/// shear_force_N, state (0 elastic, 1 yielding, 2 slack, 3 ruptured, 4 a block removed); point
+/// data displacement_m (of the head-side block). Colour by axial_force_N.
+template <class Space, class T>
+std::string reinforcement_vtp(const model<Space, T>& m, const vtk_options& opt = {},
+                              const vtk_stage_info& stage = {}) {
+  opt.validate();
+  std::vector<double> xyz;
+  std::vector<T> disp;
+  std::vector<std::int64_t> conn, offsets;
+  std::vector<std::int32_t> element, link, kind, state;
+  std::vector<double> axial, shear;
+  for (int l = 0; l < m.num_links(); ++l) {
+    const int e = m.link_element(l);
+    const auto& el = m.reinforcement(e);
+    const auto a = el.direction.normalized().eval();
+    const bool tendon = m.link_type(l) == link_kind::tendon;
+    double t0 = 0, t1 = el.free_length();
+    if (!tendon) {
+      const double t = m.link_distance(l);
+      const bool first =
+          l == 0 || m.link_element(l - 1) != e || m.link_type(l - 1) == link_kind::tendon;
+      const bool last = l + 1 == m.num_links() || m.link_element(l + 1) != e;
+      t0 = first ? el.free_length() : 0.5 * (m.link_distance(l - 1) + t);
+      t1 = last ? el.length : 0.5 * (t + m.link_distance(l + 1));
+    }
+    for (const double t : {t0, t1}) {
+      const auto p = (el.head + t * a).eval();
+      conn.push_back(static_cast<std::int64_t>(xyz.size() / 3));
+      detail::push3(xyz, detail::to_world(p));
+      detail::push3(disp, detail::to_world(m.point_displacement(m.link_block_i(l), p)));
+    }
+    offsets.push_back(static_cast<std::int64_t>(conn.size()));
+    element.push_back(e);
+    link.push_back(l);
+    kind.push_back(tendon ? 1 : 0);
+    axial.push_back(m.link_axial_force(l));
+    shear.push_back(m.link_shear_force(l));
+    const auto f = m.link_flags(l);
+    state.push_back(!m.is_active(m.link_block_i(l)) || !m.is_active(m.link_block_j(l)) ? 4
+                    : (f & link_ruptured)                                              ? 3
+                    : (f & link_yielding)                                              ? 1
+                    : (f & link_slack)                                                 ? 2
+                                                                                       : 0);
+  }
+  auto doc = detail::begin_piece("PolyData", m, opt, stage,
+                                 " NumberOfPoints=\"" + std::to_string(xyz.size() / 3) +
+                                     "\" NumberOfVerts=\"0\" NumberOfLines=\"" +
+                                     std::to_string(link.size()) +
+                                     "\" NumberOfStrips=\"0\" NumberOfPolys=\"0\"");
+  doc.open("PointData", " Vectors=\"displacement_m\"");
+  doc.array("displacement_m", 3, disp);
+  doc.close();
+  doc.open("CellData", " Scalars=\"axial_force_N\"");
+  doc.array("element_id", 1, element);
+  doc.array("link_id", 1, link);
+  doc.array("kind", 1, kind);
+  doc.array("axial_force_N", 1, axial);
+  doc.array("shear_force_N", 1, shear);
+  doc.array("state", 1, state);
+  doc.close();
+  detail::points_and_cells(doc, xyz, "Lines", conn, offsets);
+  return doc.finish();
+}
+
 /// Writes blocks_vtu(m) to `path` atomically.
 template <class Space, class T>
 void write_blocks_vtu(const model<Space, T>& m, const std::string& path,
@@ -483,11 +551,15 @@ public:
     write_blocks_vtu(m, path(files.blocks), opt_, info);
     write_points_vtp(m, path(files.points), opt_, info);
     if (opt_.faces) write_faces_vtp(m, path(files.faces), opt_, info);
+    // The reinforcement, once the model has links: its own collection.
+    const std::string bolts = stem + "reinforcement" + tail + ".vtp";
+    if (m.num_links() > 0) write_file_atomic(path(bolts), reinforcement_vtp(m, opt_, info));
     const std::string note =
         "stage " + std::to_string(stages_) + (label.empty() ? "" : ": ") + label;
     add_entry(blocks_, {depth, files.blocks, note}, "blocks");
     add_entry(points_, {depth, files.points, note}, "points");
     if (opt_.faces) add_entry(faces_, {depth, files.faces, note}, "faces");
+    if (m.num_links() > 0) add_entry(reinforcement_, {depth, bolts, note}, "reinforcement");
     ++stages_;
     for (auto* f : {&files.blocks, &files.points, &files.faces})
       if (!f->empty()) *f = path(*f);
@@ -513,7 +585,7 @@ private:
   std::string dir_, base_;
   vtk_options opt_;
   int stages_ = 0;
-  std::vector<pvd_entry> blocks_, points_, faces_;
+  std::vector<pvd_entry> blocks_, points_, faces_, reinforcement_;
 };
 
 } // namespace fdem::io

@@ -9,6 +9,8 @@
 #include "fdem/detail/require.hpp"
 #include "fdem/geometry/polygon.hpp"
 #include "fdem/integrate/relax.hpp"
+#include "fdem/reinforcement/element.hpp"
+#include "fdem/reinforcement/pattern.hpp"
 #include "fdem/rockmass/joint_set.hpp"
 #include "fdem/rockmass/material.hpp"
 #include "fdem/scene/slope_geometry.hpp"
@@ -109,6 +111,14 @@ struct search_spec {
   int march_back = 3;      ///< coarse stable stages to back off before marching
 };
 
+/// One kind of reinforcement element of a scene (a `[[bolts]]` table, plane strain): its
+/// properties, placed once at `head` (when `placed`) and in rows down faces by its patterns.
+struct scene_bolt {
+  reinforcement_element<plane_strain> element; ///< with head and direction when `placed`
+  bool placed = false;
+  std::vector<reinforcement_pattern> patterns; ///< each with a copy of `element`
+};
+
 /// A whole scene.
 struct scene {
   std::string name = "scene";
@@ -130,6 +140,8 @@ struct scene {
   excavation_spec excavation{};
   solver_spec solver{};
   search_spec search{};
+  /// Rock bolts, cables and anchors (plane strain), installed at their stages.
+  std::vector<scene_bolt> bolts;
   /// Set by the paper presets: the Fig. 2 / Fig. 10 geometry the scene came from, so that the
   /// excavation regions and the LEM are computed exactly as the paper examples compute them.
   std::optional<slope_geometry> slope;
