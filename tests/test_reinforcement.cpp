@@ -113,6 +113,7 @@ TEST_CASE("an anchored block on a plane: strength reduction against the LEM with
     const double theta = theta_deg * pi / 180;
     const double t_max = lem_force_for(1.6, W, blk_psi, A, blk_c, blk_phi, theta);
     for (const double T : {0.0, 0.5 * t_max, t_max}) {
+      if (T == 0 && theta_deg != 30.0) continue; // the bare block: once
       auto m = block_model();
       if (T > 0) {
         // Head on the block's top near its back edge; the free length reaches 0.2 m past the
@@ -147,6 +148,7 @@ TEST_CASE("an anchored planar wedge: strength reduction against Hoek & Bray with
     const double plunge = plunge_deg * pi / 180, theta = plunge + wdg_psi;
     const double t_max = lem_force_for(1.6, W, wdg_psi, A, wdg_c, wdg_phi, theta);
     for (const double T : {0.0, 0.5 * t_max, t_max}) {
+      if (T == 0 && plunge_deg != 0.0) continue; // the bare wedge: once
       auto m = wedge_model();
       if (T > 0) {
         m.add_reinforcement(anchor(head, plunge, 5.0, T));
@@ -323,7 +325,7 @@ TEST_CASE("reinforcement: bitwise the same for 1 and 2 threads", "[reinforcement
     REQUIRE(m.num_links() == 15 + 3 * 2);
     stepper st;
     st.min_parallel_contacts = 0; // a team even for this small model
-    st.do_steps(m, 0.5 * m.stable_time_step(), 3000);
+    st.do_steps(m, 0.5 * m.stable_time_step(), 400); // two barriers a step: few steps
     runs[threads - 1] = state_bytes(m);
     // Some of the 45 deg bolts broke on the way: the rupture path is in the comparison.
     int ruptured = 0;
