@@ -142,7 +142,7 @@ if(FDEM_BUILD_TESTS)
     set(FDEM_RUNNER_TEST_EXTRA "-DEXPECT_STDOUT=stable.*reinforcement.csv")
     fdem_runner_test(run.bolted_wedge 0 "" run ${test_scenes}/bolted_wedge.toml)
     set(FDEM_RUNNER_TEST_EXTRA
-      "-DCREATED=${CMAKE_CURRENT_BINARY_DIR}/runner_tests/run.bolted_wedge_vtk/vtk/bolted_wedge_reinforcement_0000.vtp;${CMAKE_CURRENT_BINARY_DIR}/runner_tests/run.bolted_wedge_vtk/vtk/bolted_wedge_reinforcement.pvd")
+      "-DCREATED=${CMAKE_CURRENT_BINARY_DIR}/runner_tests/run.bolted_wedge_vtk/vtk/bolted_wedge_reinforcement_0000.vtp")
     fdem_runner_test(run.bolted_wedge_vtk 0 "" run ${test_scenes}/bolted_wedge.toml --vtk)
     set(FDEM_RUNNER_TEST_EXTRA "")
     set(FDEM_RUNNER_TEST_EXTRA "-DEXPECT_STDOUT=F 1\\.5[0-2][0-9]* >= 1\\.5 at .*design.json")
