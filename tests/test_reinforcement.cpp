@@ -324,7 +324,7 @@ TEST_CASE("reinforcement: bitwise the same for 1 and 2 threads", "[reinforcement
     // The tie crosses 15 joints; each 45 deg bolt its block's side joint and the base.
     REQUIRE(m.num_links() == 15 + 3 * 2);
     stepper st;
-    st.min_parallel_contacts = 0; // a team even for this small model
+    st.min_parallel_contacts = 0;                    // a team even for this small model
     st.do_steps(m, 0.5 * m.stable_time_step(), 400); // two barriers a step: few steps
     runs[threads - 1] = state_bytes(m);
     // Some of the 45 deg bolts broke on the way: the rupture path is in the comparison.
