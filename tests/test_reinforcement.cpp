@@ -2,7 +2,8 @@
 // strength reduction against Hoek & Bray's plane failure with a bolt force T at two angles; a
 // passive grouted bolt that holds, one that yields at its capacity and lets the block slide, one
 // that ruptures; installation at a stage; bitwise the same for 1 and 2 threads; save/restore and
-// the checkpoint's state bytes restart it exactly; bad elements refused by name.
+// the checkpoint's state bytes restart it exactly; bad elements refused by name; a pattern of
+// rows down a face; the design search's anchor force against the LEM's; the anchored block in 3D.
 #include "core_scenes.hpp"
 
 #include "fdem/integrate/relax.hpp"
@@ -506,4 +507,37 @@ TEST_CASE("design: the smallest anchor force for F = 1.5 against the LEM's", "[r
   CHECK(r.fos <= 1.5 + 0.01 + 0.005);
   CHECK(std::abs(r.force / want - 1) < 0.03);
   CHECK(m.reinforcement(0).axial_capacity == 2e3); // the model is untouched
+}
+
+TEST_CASE("3D: an anchored block on a plane against the LEM with T", "[reinforcement]") {
+  const serial_threads serial;
+  using model3 = fdem::model<fdem::space_3d>;
+  // The 2 x 1 block, 1 m along x, on its base; the anchor in the y-z plane at theta 45 deg.
+  model3 m(block_on_base_3d(blk_b, blk_h, 1.0), {joint(blk_phi, blk_c, blk_c)}, density);
+  m.fix(0);
+  m.set_gravity(tilted_gravity(blk_psi));
+  const double theta = pi / 4, W = density * g * blk_b * blk_h;
+  const double T = lem_force_for(1.3, W, blk_psi, blk_b, blk_c, blk_phi, theta);
+  fdem::reinforcement_element<fdem::space_3d> e;
+  e.name = "anchor";
+  e.head = Eigen::Vector3d(0, -0.8, blk_h);
+  e.direction = Eigen::Vector3d(0, std::cos(theta), -std::sin(theta));
+  e.bonded_length = 0.5;
+  e.length = blk_h / std::sin(theta) + 0.2 + e.bonded_length;
+  e.axial_stiffness = 1e6;
+  e.axial_capacity = e.pretension = T; // one anchor on the 1 m block: T per metre
+  e.shear_stiffness = 1e6;
+  e.shear_capacity = 1e9;
+  m.add_reinforcement(e);
+  REQUIRE(m.install_reinforcement(0) == 1);
+  REQUIRE(m.num_links() == 1);
+  CHECK(m.link_type(0) == fdem::link_kind::tendon);
+  stepper st;
+  fdem::fos_options o;
+  o.tolerance = 0.005;
+  o.relax.failure_distance = 0.1;
+  const auto r = fdem::factor_of_safety(m, st, o);
+  INFO("DEM F " << r.fos << ", LEM 1.3; " << r.reason);
+  REQUIRE(r.found);
+  CHECK(std::abs(r.fos / 1.3 - 1) < 0.02); // the tolerance of the 2D cases above
 }
