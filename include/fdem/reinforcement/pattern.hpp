@@ -37,6 +37,7 @@ template <class Model>
 std::vector<reinforcement_element<plane_strain>> expand_pattern(const reinforcement_pattern& p,
                                                                 const Model& m) {
   static_assert(Model::D == 2, "patterns are rows down a plane-strain face");
+  constexpr double pi = 3.14159265358979323846;
   const std::string who = " (pattern " + (p.name.empty() ? std::string("unnamed") : p.name) + ")";
   auto fail = [&](const char* key, double v, const std::string& why) {
     detail::require(false, key, v, (why + who).c_str());
@@ -56,8 +57,8 @@ std::vector<reinforcement_element<plane_strain>> expand_pattern(const reinforcem
     fail("pattern rows", p.rows,
          "run off the face: the last row would be " + detail::format_number(last) +
              " m down a face of " + detail::format_number(face) + " m");
-  if (!(std::isfinite(p.plunge) && p.plunge >= 0 && p.plunge < M_PI / 2))
-    fail("pattern plunge [deg]", p.plunge * 180 / M_PI, "must be in [0, 90)");
+  if (!(std::isfinite(p.plunge) && p.plunge >= 0 && p.plunge < 0.5 * pi))
+    fail("pattern plunge [deg]", p.plunge * 180 / pi, "must be in [0, 90)");
   // The rock side: a point 5 cm behind the face's middle, horizontally, inside an active block.
   const Eigen::Vector2d mid = 0.5 * (p.face_top + p.face_toe);
   auto rock_at = [&](const Eigen::Vector2d& x) {
