@@ -41,6 +41,8 @@ int search(const fdem::io::scene_document& doc, runner_context& ctx) {
   if (!r.history.empty()) j.sub("start_state", start_state_json(s, r.history.front()));
   j.sub("stages", stage_verdicts(r.history));
   j.num("wall_seconds", wall);
+  std::vector<std::string> bolt_files;
+  write_reinforcement(ctx, j, bolt_files);
   const std::string csv = write_result(ctx, "critical_depth.csv", stage_csv(r.history));
   const std::string js = write_result(ctx, "critical_depth.json", j.text() + "\n");
 
@@ -52,7 +54,9 @@ int search(const fdem::io::scene_document& doc, runner_context& ctx) {
     os << "no critical depth: " << r.reason << "\n";
   os << "stages " << r.stages << ", steps " << r.steps << "\n";
   if (!r.history.empty()) os << start_state_text(s, r.history.front());
-  print_report(os, wall, {csv, js});
+  std::vector<std::string> files{csv, js};
+  files.insert(files.end(), bolt_files.begin(), bolt_files.end());
+  print_report(os, wall, files);
   return r.found ? exit_ok : exit_no_answer;
 }
 

@@ -94,15 +94,29 @@ inline relax_options slope_relax_defaults(const scene& s, relax_options opt = {}
   return opt;
 }
 
-/// One stage: excavate `region` (a cut or a stage_region), start the stage, relax.
+namespace detail {
+/// Installs the reinforcement of stage `install_stage` (>= 0; -1: none); newly installed links
+/// with a fixed time step (density scaling) rescale the blocks whose own limit they bring below it.
+template <class Model>
+void install_reinforcement_of(Model& m, int install_stage, const relax_options& opt) {
+  if (install_stage >= 0 && m.num_reinforcement() > 0 &&
+      m.install_reinforcement(install_stage) > 0 && opt.time_step > 0)
+    m.scale_density_for(opt.time_step, opt.time_step_factor);
+}
+} // namespace detail
+
+/// One stage: excavate `region` (a cut or a stage_region), install the reinforcement of stage
+/// `install_stage` (>= 0; -1: none), start the stage, relax. Newly installed links with a fixed
+/// time step (density scaling) rescale the blocks whose own limit they bring below it.
 template <class SM, class Stepper, class Region>
 stage_record run_stage(SM& sm, Stepper& st, double depth, const Region& region,
-                       const relax_options& opt, int monitor = -1) {
+                       const relax_options& opt, int monitor = -1, int install_stage = -1) {
   detail::require(monitor >= -1 && monitor < sm.model.num_blocks(), "stage monitor block", monitor,
                   "must be -1 (none) or a block index of the model");
   stage_record r;
   r.depth = depth;
   r.removed = excavate(sm, region);
+  detail::install_reinforcement_of(sm.model, install_stage, opt);
   sm.model.begin_stage();
   r.relax = relax(st, sm.model, slope_relax_defaults(sm.scene, opt));
   if (monitor >= 0) r.monitor_displacement = sm.model.displacement(monitor).norm();
@@ -110,14 +124,16 @@ stage_record run_stage(SM& sm, Stepper& st, double depth, const Region& region,
   return r;
 }
 
-/// Stage 0: the unexcavated model (nothing removed) relaxed under gravity by `start`'s method
+/// Stage 0: the unexcavated model (nothing removed), with the reinforcement of stage
+/// `install_stage` installed (-1: none), relaxed under gravity by `start`'s method
 /// (relax_initial_state), recorded as depth 0 with its start state.
 template <class SM, class Stepper>
 stage_record run_start(SM& sm, Stepper& st, const relax_options& opt,
-                       const initial_state& start = {}, int monitor = -1) {
+                       const initial_state& start = {}, int monitor = -1, int install_stage = -1) {
   detail::require(monitor >= -1 && monitor < sm.model.num_blocks(), "stage monitor block", monitor,
                   "must be -1 (none) or a block index of the model");
   stage_record r;
+  detail::install_reinforcement_of(sm.model, install_stage, opt);
   sm.model.begin_stage();
   r.relax = relax_initial_state(st, sm.model, slope_relax_defaults(sm.scene, opt), start);
   if (monitor >= 0) r.monitor_displacement = sm.model.displacement(monitor).norm();
