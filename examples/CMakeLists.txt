@@ -134,6 +134,19 @@ if(FDEM_BUILD_TESTS)
       run ${test_scenes}/bad_combination.toml)
     fdem_runner_test(check.bad_memory 2 "the domain would hold about [0-9]+ blocks, above the limit"
       check ${test_scenes}/bad_memory.toml)
+    set(FDEM_RUNNER_TEST_EXTRA "-DEXPECT_STDOUT=warning +excavation.stages\\[2\\] \\(depth_m = 4\\) removes no block.*warning +excavation.stages\\[3\\] \\(depth_m = 6\\) removes no block")
+    fdem_runner_test(check.stage_removes_nothing 0 "" check
+      ${test_scenes}/polygon_stage_removes_nothing.toml)
+    set(FDEM_RUNNER_TEST_EXTRA "")
+    fdem_runner_test(check.bad_max_depth 2
+      "bad_max_depth.toml:13:15: excavation.max_depth_m = 1 is invalid: is shallower than the first stage's depth_m = 2"
+      check ${test_scenes}/bad_max_depth.toml)
+    set(loose "${CMAKE_CURRENT_BINARY_DIR}/runner_tests/critical_depth.loose_blocks")
+    set(FDEM_RUNNER_TEST_EXTRA "-DEXPECT_STDOUT=Ds 4 m .*failed at 6 m: 6 moving blocks .* on set1 .*depth 4 m: 3 loose blocks of 8.31 m\\^3 per m failed on their own and were taken out"
+        "-DCREATED=${loose}/critical_depth.csv\;${loose}/critical_depth.json")
+    fdem_runner_test(critical_depth.loose_blocks 0 "" critical-depth
+      ${test_scenes}/small_slope_loose.toml --quiet)
+    set(FDEM_RUNNER_TEST_EXTRA "")
     fdem_runner_test(check.missing_file 2 "File does not exist" check ${test_scenes}/none.toml)
     fdem_runner_test(check.threads_abc 2 "--threads: 'abc' is not a thread count"
       check ${scenes}/sect41.toml --threads abc)

@@ -147,6 +147,14 @@ std::vector<bad_case> bad_cases() {
        "fos = 3 is invalid: must be a table ([fos])"},
       {"TOML syntax error", base + "spacing_m 2\n", "TOML syntax error"},
       {"duplicate key", base + "spacing_m = 3\n", "case.toml:10:"},
+      {"max depth shallower than every polygon stage",
+       base + "[excavation]\nkind = \"polygons\"\nmax_depth_m = 0.5\n[[excavation.stages]]\n"
+              "polygon_m = [[-1, 10], [5, 10], [5, 40], [-1, 40]]\ndepth_m = 2\n",
+       "case.toml:12:15: excavation.max_depth_m = 0.5 is invalid: is shallower than the first "
+       "stage's depth_m = 2: no stage would run"},
+      {"negative least failure volume", base + "[search]\nmin_failure_volume_m3 = -1\n",
+       "case.toml:11:25: search.min_failure_volume_m3 = -1 is invalid: must be >= 0 m^3 (plane "
+       "strain: m^3 per m)"},
   };
 }
 
@@ -428,4 +436,192 @@ TEST_CASE("a preset's keys are checked and a file overrides the preset", "[scene
       io::parse_scene_string("[preset]\nname = \"fig13\"\ntheta_deg = 60\ntheta_dg = 1\n",
                              "p.toml"),
       Catch::Contains("unknown key 'theta_dg' in [preset] (did you mean 'theta_deg'?)"));
+}
+
+// ---- scene options: one type each, registered once
+// -----------------------------------------------
+
+namespace {
+
+/// An option of this test only: reads [probe] (a number), validates it, describes it and chooses
+/// nothing, to show that an option needs no edit anywhere but its type and a list.
+struct probe_option : io::scene_option_defaults {
+  static void read(io::toml_table_reader& top, io::scene_document& doc) {
+    if (auto t = top.table("probe")) {
+      doc.scene.options.set("probe", t->number("level_m", 0.0, io::value_range::any(), "m"));
+      t->finish();
+    }
+  }
+  static void validate(const fdem::scene& s) {
+    if (const double* v = s.options.find<double>("probe"))
+      detail::require(*v >= 0, "scene.probe.level [m]", *v, "must be >= 0");
+  }
+  static void describe(const fdem::scene& s, const io::scene_facts*, io::option_report& r) {
+    if (const double* v = s.options.find<double>("probe"))
+      r.row("probe", "level " + io::check_number(*v) + " m");
+  }
+  static void name_combination(const fdem::scene& s, std::vector<std::string>& parts) {
+    if (s.options.has("probe")) parts.emplace_back("probe");
+  }
+};
+
+using probe_list = io::option_list<io::top_level_option, io::section_option, io::sets_option,
+                                   io::solver_option, probe_option>;
+
+} // namespace
+
+TEST_CASE("a scene option reads, validates, describes, names and dispatches itself",
+          "[scene_file][options]") {
+  toml::table root = io::parse_toml(base + "[probe]\nlevel_m = 2.5\n", "case.toml");
+  io::scene_document doc;
+  doc.root = root;
+  io::toml_table_reader top(doc.root, "");
+  io::for_each_option(probe_list{}, [&](auto option) { decltype(option)::read(top, doc); });
+  top.finish(); // every key taken: [probe] was read by its option
+  REQUIRE(doc.scene.options.find<double>("probe"));
+  CHECK(*doc.scene.options.find<double>("probe") == 2.5);
+  CHECK_NOTHROW(io::validate_options(probe_list{}, doc.scene));
+  const auto r = io::describe_options(probe_list{}, doc.scene, nullptr);
+  REQUIRE(r.rows.size() == 1);
+  CHECK(r.rows[0].second == "level 2.5 m");
+  CHECK(io::combination_of(probe_list{}, doc.scene) ==
+        "plane_strain / mohr_coulomb / local / corner / probe / double");
+  doc.scene.options.set("probe", -1.0);
+  CHECK_THROWS_WITH(io::validate_options(probe_list{}, doc.scene),
+                    Catch::Contains("scene.probe.level [m]"));
+  // The stock list reads the same file but refuses [probe]: an option not registered is unknown.
+  CHECK_THROWS_WITH(io::parse_scene_string(base + "[probe]\nlevel_m = 2.5\n", "case.toml"),
+                    Catch::Contains("unknown key 'probe' at the top level"));
+}
+
+TEST_CASE("the options' dispatch chooses the compiled space, law and damping",
+          "[scene_file][options]") {
+  auto chosen = [](const std::string& text) {
+    const auto doc = io::parse_scene_string(text, "case.toml");
+    return io::dispatch_options(
+        io::scene_options{}, doc.scene, io::compiled_types<>{}, [](auto types) {
+          using C = decltype(types);
+          return (std::is_same_v<typename C::space, plane_strain> ? 1 : 0) +
+                 (std::is_same_v<typename C::law, mohr_coulomb_law> ? 2 : 0) +
+                 (std::is_same_v<typename C::damping, kinetic_damping> ? 4 : 0);
+        });
+  };
+  CHECK(chosen(base) == 3);
+  CHECK(chosen(base + "[solver]\ndamping = \"kinetic\"\n") == 7);
+  CHECK(chosen(base + "[solver]\nlaw = \"elastic\"\n") == 1);
+  CHECK(chosen("dimension = \"3d\"\n" + base) == 2);
+  CHECK_THROWS_WITH(chosen(base + "[solver]\ndamping = \"none\"\n"),
+                    Catch::Contains("damping = none is not compiled into this runner"));
+}
+
+TEST_CASE("a polygon stage that removes no block is named by the check; max_depth_m is honoured",
+          "[scene_file][options]") {
+  // Stage 2 repeats stage 1's polygon, stage 3 lies outside the section: neither removes a block.
+  const std::string stages = R"([excavation]
+kind = "polygons"
+[[excavation.stages]]
+polygon_m = [[-1, 10], [10, 10], [10, 40], [-1, 40]]
+depth_m = 2
+[[excavation.stages]]
+polygon_m = [[-1, 10], [10, 10], [10, 40], [-1, 40]]
+depth_m = 4
+[[excavation.stages]]
+polygon_m = [[50, 0], [60, 0], [60, 10], [50, 10]]
+depth_m = 6
+[[excavation.stages]]
+polygon_m = [[5, 5], [41, 5], [41, 40], [5, 40]]
+depth_m = 8
+)";
+  const auto doc = io::parse_scene_string(base + stages, "case.toml");
+  auto p = prepare_scene<plane_strain>(doc.scene);
+  io::scene_facts facts;
+  facts.centroids = p.sm.section_centroid;
+  const auto r = io::describe_options(io::scene_options{}, doc.scene, &facts);
+  REQUIRE(r.rows.size() == 2);
+  CHECK(r.rows[0].first == "stages");
+  CHECK(r.rows[0].second == "5 (depth 0 and 4 excavation stages)");
+  REQUIRE(r.warnings.size() == 2);
+  CHECK_THAT(r.warnings[0],
+             Catch::StartsWith("excavation.stages[2] (depth_m = 4) removes no block"));
+  CHECK_THAT(r.warnings[1],
+             Catch::StartsWith("excavation.stages[3] (depth_m = 6) removes no block"));
+  // Without a model the check cannot tell, and says nothing.
+  CHECK(io::describe_options(io::scene_options{}, doc.scene, nullptr).warnings.empty());
+
+  // max_depth_m keeps the stages not deeper than it (it was read and ignored before).
+  const auto capped =
+      io::parse_scene_string(base + stages.substr(0, stages.find("[[")) + "max_depth_m = 5\n" +
+                                 stages.substr(stages.find("[[")),
+                             "case.toml");
+  const auto plan = excavation_plan_of(capped.scene);
+  REQUIRE(plan.size() == 2);
+  CHECK(plan[1].depth == 4.0);
+  CHECK(excavation_max_depth(capped.scene) == 4.0);
+  CHECK(excavation_plan_of(doc.scene).size() == 4);
+}
+
+// ---- what failed
+// ---------------------------------------------------------------------------------
+
+TEST_CASE("a failed stage names its mechanism; loose blocks below the least volume are taken out",
+          "[scene_file][mechanism]") {
+  // tests/scenes/small_slope.toml: stable at 2 m, at 4 m three blocks at the face slide on set 1.
+  const auto doc =
+      io::parse_scene_file(std::string(FDEM_SOURCE_DIR) + "/tests/scenes/small_slope.toml");
+  auto run = [](const fdem::scene& s) {
+    auto p = prepare_scene<plane_strain>(s);
+    auto st = scene_stepper(s);
+    std::vector<double> measures;
+    const auto history = run_stages(p, st, no_stage_observer{}, true);
+    for (int b = 0; b < p.sm.model.num_blocks(); ++b)
+      measures.push_back(p.sm.model.measure(b));
+    return std::make_pair(history, measures);
+  };
+  const auto [history, measures] = run(doc.scene);
+  REQUIRE(history.size() == 3);
+  for (std::size_t k = 0; k < 2; ++k) {
+    CHECK(history[k].relax.verdict == verdict::stable);
+    CHECK(history[k].mechanism.empty()); // a stable stage has none
+  }
+  const auto& failed = history[2];
+  REQUIRE(failed.relax.verdict == verdict::failed);
+  const auto& m = failed.mechanism;
+  REQUIRE(m.blocks.size() == failed.relax.moving_blocks.size());
+  REQUIRE_FALSE(m.blocks.empty());
+  double sum = 0;
+  for (const auto& b : m.blocks) {
+    CHECK(b.measure == measures[static_cast<std::size_t>(b.block)]);
+    CHECK(std::isnan(b.centroid.x())); // plane strain: no x
+    CHECK(b.centroid.y() >= m.lo.y());
+    CHECK(b.centroid.y() <= m.hi.y());
+    sum += b.measure;
+  }
+  CHECK(m.measure == Approx(sum).epsilon(1e-12)); // the same sum, in another order at most
+  CHECK(m.centroid.y() >= m.lo.y());
+  CHECK(m.centroid.y() <= m.hi.y());
+  int slips = 0;
+  for (const auto& e : m.slips)
+    slips += e.points;
+  CHECK(slips == m.slipping_points);
+  CHECK(m.slipping_points == static_cast<int>(failed.relax.slipping_points.size()));
+  REQUIRE(m.slips.size() == 1);
+  CHECK(m.slips[0].material == 0); // on set 1, the 65 deg joints
+
+  // With a least volume above the three blocks' they are taken out and the stage stands; the
+  // search goes on to 6 m, where a larger mass fails.
+  fdem::scene loose = doc.scene;
+  loose.search.min_failure_volume = 1.2 * m.measure;
+  const auto [h2, unused] = run(loose);
+  (void)unused;
+  REQUIRE(h2.size() >= 3);
+  CHECK(h2[0].relax.steps == history[0].relax.steps); // the stages before are untouched
+  CHECK(h2[1].relax.steps == history[1].relax.steps);
+  CHECK(h2[2].relax.verdict == verdict::stable);
+  REQUIRE(h2[2].ignored.blocks.size() == m.blocks.size());
+  CHECK(h2[2].ignored.measure == Approx(m.measure).epsilon(1e-12));
+  CHECK(h2[2].ignored.measure < loose.search.min_failure_volume);
+  REQUIRE(h2.size() == 4);
+  CHECK(h2[3].relax.verdict == verdict::failed);
+  CHECK(h2[3].mechanism.measure >= loose.search.min_failure_volume);
+  CHECK(h2[3].ignored.blocks.empty());
 }

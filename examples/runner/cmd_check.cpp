@@ -1,6 +1,7 @@
 // `fdem check SCENE`: parses and validates the scene, builds its model (a block count over the
 // memory is refused by the library before it allocates, with its estimate) and prints what a
-// run would use: space, combination, blocks, contacts, lump points, memory, time step, stages.
+// run would use: space, combination, blocks, contacts, lump points, memory, time step, and every
+// option's rows (stages, search, effects) with its warnings (a stage that removes no block).
 // Writes nothing.
 #include "cmd_check.hpp"
 
@@ -20,7 +21,6 @@ template <class Space> void report(const fdem::io::scene_document& doc, const ru
   const double stable = m.stable_time_step(1.0);
   const double dt = fdem::choose_time_step(m, p.relax);
   const double bytes = m.num_blocks() * fdem::detail::bytes_per_block<Space>();
-  const auto plan = fdem::excavation_plan_of(s);
   std::ostringstream os;
   os << std::left;
   auto row = [&](const char* what) -> std::ostream& { return os << std::setw(14) << what; };
@@ -41,10 +41,13 @@ template <class Space> void report(const fdem::io::scene_document& doc, const ru
                 << static_cast<long>(fdem::detail::bytes_per_block<Space>()) << " bytes a block)\n";
   row("time step") << dt << " s (stable limit " << stable << " s"
                    << (s.solver.density_scaling ? ", density-scaled slivers" : "") << ")\n";
-  row("stages") << plan.size() + 1 << " (depth 0 and " << plan.size() << " excavation stages)\n";
-  row("search") << "step " << s.search.step << " m, resolution " << s.search.resolution << " m, "
-                << (s.search.march ? "march back " + std::to_string(s.search.march_back) : "bisect")
-                << "\n";
+  // Every option's rows and warnings (fdem/io/scene_options.hpp), with what the model says.
+  const auto facts = scene_facts_of(p);
+  const auto options = fdem::io::describe_options(fdem::io::scene_options{}, s, &facts);
+  for (const auto& [label, text] : options.rows)
+    row(label.c_str()) << text << "\n";
+  for (const auto& w : options.warnings)
+    row("warning") << w << "\n";
   os << std::setprecision(2) << std::fixed;
   row("check time") << ctx.clock.seconds() << " s\n";
   std::cout << os.str();
@@ -55,8 +58,8 @@ template <class Space> void report(const fdem::io::scene_document& doc, const ru
 void add_check_command(CLI::App& app, runner_context& ctx, int& exit_status) {
   auto* cmd = app.add_subcommand("check", "validate a scene and print what a run would use");
   add_common_options(*cmd, ctx);
-  on_scene(*cmd, ctx, exit_status, "check", [&ctx](const auto& doc, auto space, auto, auto) {
-    report<typename decltype(space)::type>(doc, ctx);
+  on_scene(*cmd, ctx, exit_status, "check", [&ctx](const auto& doc, auto types) {
+    report<typename decltype(types)::space>(doc, ctx);
     return exit_ok;
   });
 }

@@ -12,6 +12,7 @@ int search(const fdem::io::scene_document& doc, runner_context& ctx) {
   const auto& s = doc.scene;
   progress_line line(ctx.quiet);
   auto p = prepare<Space>(s);
+  print_option_warnings("critical-depth", s, p, ctx.quiet);
   line.plan(fdem::critical_depth_stage_estimate(p),
             s.excavation.kind != fdem::excavation_spec::polygons);
   progress_stepper<Law, Damping> st(fdem::scene_stepper<Law, Damping>(s), line);
@@ -37,10 +38,16 @@ int search(const fdem::io::scene_document& doc, runner_context& ctx) {
       .integer("stages", r.stages)
       .integer("steps", r.steps)
       .str("reason", r.reason);
+  // The failed stage that closed the bracket (its last visit) names its mechanism.
+  for (auto it = r.history.rbegin(); r.found && it != r.history.rend(); ++it)
+    if (it->relax.verdict != fdem::verdict::stable && it->depth == r.failed_depth) {
+      result.sub("mechanism", mechanism_json(it->mechanism, s));
+      break;
+    }
   j.sub("result", result);
-  j.sub("stages", stage_verdicts(r.history));
+  j.sub("stages", stage_verdicts(r.history, s));
   j.num("wall_seconds", wall);
-  const std::string csv = write_result(ctx, "critical_depth.csv", stage_csv(r.history));
+  const std::string csv = write_result(ctx, "critical_depth.csv", stage_csv(r.history, s));
   const std::string js = write_result(ctx, "critical_depth.json", j.text() + "\n");
 
   std::ostringstream os;
@@ -49,6 +56,15 @@ int search(const fdem::io::scene_document& doc, runner_context& ctx) {
        << "] m): " << r.reason << "\n";
   else
     os << "no critical depth: " << r.reason << "\n";
+  // The failed stage that closed the bracket (its last visit), and every stage's loose blocks.
+  for (auto it = r.history.rbegin(); r.found && it != r.history.rend(); ++it)
+    if (it->relax.verdict != fdem::verdict::stable && it->depth == r.failed_depth) {
+      os << "failed at " << it->depth << " m: " << mechanism_text(it->mechanism, s) << "\n";
+      break;
+    }
+  for (const auto& h : r.history)
+    if (!h.ignored.blocks.empty())
+      os << "depth " << h.depth << " m: " << ignored_text(h, s) << "\n";
   os << "stages " << r.stages << ", steps " << r.steps << "\n";
   print_report(os, wall, {csv, js});
   return r.found ? exit_ok : exit_no_answer;
@@ -60,11 +76,10 @@ void add_critical_depth_command(CLI::App& app, runner_context& ctx, int& exit_st
   auto* cmd = app.add_subcommand("critical-depth",
                                  "the critical excavation depth Ds of a scene, with its bracket");
   add_common_options(*cmd, ctx);
-  on_scene(*cmd, ctx, exit_status, "critical-depth",
-           [&ctx](const auto& doc, auto space, auto law, auto damping) {
-             return search<typename decltype(space)::type, typename decltype(law)::type,
-                           typename decltype(damping)::type>(doc, ctx);
-           });
+  on_scene(*cmd, ctx, exit_status, "critical-depth", [&ctx](const auto& doc, auto types) {
+    using C = decltype(types);
+    return search<typename C::space, typename C::law, typename C::damping>(doc, ctx);
+  });
 }
 
 } // namespace runner

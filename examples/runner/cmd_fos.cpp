@@ -74,6 +74,7 @@ int fos(const fdem::io::scene_document& doc, const fos_request& rq, runner_conte
     return fdem::run_stages(p, st, stage_reporter{ctx, line, s.name}, true, upto);
   };
   auto p = prepare<Space>(s);
+  print_option_warnings("fos", s, p, ctx.quiet);
   if (!ctx.quiet)
     std::cerr << "fdem fos: " << s.name << ": " << combination_text(s) << ", "
               << p.sm.model.num_blocks() << " blocks, " << p.sm.model.num_contacts()
@@ -142,7 +143,7 @@ int fos(const fdem::io::scene_document& doc, const fos_request& rq, runner_conte
   json mech = json::object();
   mech.add("moving_blocks", "[" + blocks + "]").add("slip_points", "[" + points + "]");
   j.sub("mechanism", mech);
-  j.sub("stages", stage_verdicts(history));
+  j.sub("stages", stage_verdicts(history, s));
   j.num("wall_seconds", wall);
   const std::string csv = write_result(ctx, "fos.csv", trials.text());
   const std::string js = write_result(ctx, "fos.json", j.text() + "\n");
@@ -176,11 +177,10 @@ void add_fos_command(CLI::App& app, runner_context& ctx, int& exit_status) {
       ->excludes(stage);
   cmd->add_option("--tolerance", rq.tolerance, "width of the F bracket (overrides [fos])")
       ->check(CLI::PositiveNumber);
-  on_scene(*cmd, ctx, exit_status, "fos",
-           [&ctx](const auto& doc, auto space, auto law, auto damping) {
-             return fos<typename decltype(space)::type, typename decltype(law)::type,
-                        typename decltype(damping)::type>(doc, rq, ctx);
-           });
+  on_scene(*cmd, ctx, exit_status, "fos", [&ctx](const auto& doc, auto types) {
+    using C = decltype(types);
+    return fos<typename C::space, typename C::law, typename C::damping>(doc, rq, ctx);
+  });
 }
 
 } // namespace runner

@@ -222,9 +222,9 @@ void add_probability_command(CLI::App& app, runner_context& ctx, int& exit_statu
     exit_status = guarded("probability", [&ctx] {
       const auto doc = load_scene(ctx);
       if (!rq.shard.empty()) fdem::sweep::parse_shard(rq.shard); // refused before any run
-      return dispatch(doc.scene, [&](auto space, auto law, auto damping) {
-        return probability<typename decltype(space)::type, typename decltype(law)::type,
-                           typename decltype(damping)::type>(doc, rq, ctx);
+      return dispatch(doc.scene, [&](auto types) {
+        using C = decltype(types);
+        return probability<typename C::space, typename C::law, typename C::damping>(doc, rq, ctx);
       });
     });
   });

@@ -14,6 +14,7 @@ int run(const fdem::io::scene_document& doc, runner_context& ctx, bool through) 
   const int stages = static_cast<int>(fdem::excavation_plan_of(s).size()) + 1;
   line.plan(stages, false);
   auto p = prepare<Space>(s);
+  print_option_warnings("run", s, p, ctx.quiet);
   progress_stepper<Law, Damping> st(fdem::scene_stepper<Law, Damping>(s), line);
   if (!ctx.quiet)
     std::cerr << "fdem run: " << s.name << ": " << combination_text(s) << ", "
@@ -30,15 +31,19 @@ int run(const fdem::io::scene_document& doc, runner_context& ctx, bool through) 
   model_counts(j, p.sm.model);
   j.boolean("through_failure", through);
   j.integer("stages_planned", stages).integer("stages_run", static_cast<long long>(history.size()));
-  j.sub("stages", stage_verdicts(history));
+  j.sub("stages", stage_verdicts(history, s));
   j.num("wall_seconds", wall);
-  const std::string csv = write_result(ctx, "run.csv", stage_csv(history));
+  const std::string csv = write_result(ctx, "run.csv", stage_csv(history, s));
   const std::string js = write_result(ctx, "run.json", j.text() + "\n");
 
   std::ostringstream os;
-  for (const auto& r : history)
+  for (const auto& r : history) {
     os << "depth " << r.depth << " m: " << fdem::to_string(r.relax.verdict) << " (" << r.relax.steps
        << " steps, " << r.relax.reason << ")\n";
+    if (!r.ignored.blocks.empty()) os << "  " << ignored_text(r, s) << "\n";
+    if (r.relax.verdict != fdem::verdict::stable)
+      os << "  mechanism: " << mechanism_text(r.mechanism, s) << "\n";
+  }
   print_report(os, wall, {csv, js});
   return undecided ? exit_no_answer : exit_ok;
 }
@@ -50,11 +55,10 @@ void add_run_command(CLI::App& app, runner_context& ctx, int& exit_status) {
   add_common_options(*cmd, ctx);
   static bool through = false;
   cmd->add_flag("--through", through, "go on after a failed stage (default: stop there)");
-  on_scene(*cmd, ctx, exit_status, "run",
-           [&ctx](const auto& doc, auto space, auto law, auto damping) {
-             return run<typename decltype(space)::type, typename decltype(law)::type,
-                        typename decltype(damping)::type>(doc, ctx, through);
-           });
+  on_scene(*cmd, ctx, exit_status, "run", [&ctx](const auto& doc, auto types) {
+    using C = decltype(types);
+    return run<typename C::space, typename C::law, typename C::damping>(doc, ctx, through);
+  });
 }
 
 } // namespace runner

@@ -9,6 +9,7 @@
 #include "fdem/excavation/scene_search.hpp"
 #include "fdem/io/atomic_file.hpp"
 #include "fdem/io/scene_file.hpp"
+#include "fdem/io/scene_options.hpp"
 #include "fdem/parallel/openmp.hpp"
 #include "fdem/scene/build.hpp"
 #include "fdem/version.hpp"
@@ -77,10 +78,12 @@ inline void add_common_options(CLI::App& cmd, runner_context& ctx) {
 // ---- scenes
 // --------------------------------------------------------------------------------------
 
-/// Reads the scene file; throws fdem::io::scene_file_error (bad input) naming what is wrong.
+/// Reads the scene file and validates it (the core description, then every option); throws
+/// fdem::io::scene_file_error or fdem::invalid_parameter (bad input) naming what is wrong.
 inline fdem::io::scene_document load_scene(runner_context& ctx) {
   auto doc = fdem::io::parse_scene_file(ctx.scene_path);
   fdem::validate(doc.scene);
+  fdem::io::validate_options(fdem::io::scene_options{}, doc.scene);
   if (ctx.vtk && !vtk_available)
     throw fdem::invalid_parameter("fdem: --vtk: this fdem was built without fdem/io/vtk.hpp");
   if (ctx.out.empty()) ctx.out = "results/" + doc.scene.name;
@@ -91,83 +94,21 @@ inline fdem::io::scene_document load_scene(runner_context& ctx) {
 // ---- compiled combinations
 // ------------------------------------------------------------------------
 
-/// Type tag.
-template <class T> struct tag { using type = T; };
-
-/// One compiled (law, damping) stepper; each runs in plane strain and 3D, in double, with any of
-/// the lump rules (corner, gauss, centre: they only change how the model is built).
-struct combination {
-  fdem::solver_spec::law_type law;
-  fdem::solver_spec::damping_type damping;
-  const char* law_name;
-  const char* damping_name;
-};
-
-/// The fixed list (as LIGGGHTS lists its pair-model combinations): a scene asking for another
-/// is refused with this list.
-inline const std::vector<combination>& compiled_combinations() {
-  using s = fdem::solver_spec;
-  static const std::vector<combination> list{
-      {s::mohr_coulomb, s::local, "mohr_coulomb", "local"},
-      {s::mohr_coulomb, s::kinetic, "mohr_coulomb", "kinetic"},
-      {s::mohr_coulomb, s::viscous, "mohr_coulomb", "viscous"},
-      {s::mohr_coulomb, s::adaptive, "mohr_coulomb", "adaptive"},
-      {s::elastic, s::local, "elastic", "local"},
-  };
-  return list;
-}
-
-inline const char* lump_rule_name(fdem::solver_spec::lump_type r) {
-  return r == fdem::solver_spec::corner  ? "corner"
-         : r == fdem::solver_spec::gauss ? "gauss"
-                                         : "centre";
-}
-inline const char* damping_name(fdem::solver_spec::damping_type d) {
-  const char* names[] = {"local", "kinetic", "viscous", "none", "adaptive"};
-  return names[static_cast<int>(d)];
-}
-inline const char* law_name(fdem::solver_spec::law_type l) {
-  return l == fdem::solver_spec::mohr_coulomb ? "mohr_coulomb" : "elastic";
-}
-
-/// "plane_strain / mohr_coulomb / local / corner / double": what a scene runs.
+/// "plane_strain / mohr_coulomb / local / corner / double": what a scene runs (every option's
+/// part, fdem/io/scene_options.hpp).
 inline std::string combination_text(const fdem::scene& s) {
-  return std::string(fdem::runs_plane_strain(s) ? "plane_strain" : "3d") + " / " +
-         law_name(s.solver.law) + " / " + damping_name(s.solver.damping) + " / " +
-         lump_rule_name(s.solver.lump_rule) + " / double";
+  return fdem::io::combination_of(fdem::io::scene_options{}, s);
 }
 
 /// The compiled list as text, for --help and refusals.
-inline std::string combinations_list() {
-  std::string out;
-  for (const auto& c : compiled_combinations())
-    out += std::string(out.empty() ? "" : ", ") + c.law_name + "/" + c.damping_name;
-  return "{" + out + "} x {corner, gauss, centre} x {plane_strain, 3d}, double";
-}
+inline std::string combinations_list() { return fdem::io::compiled_solvers_text(); }
 
-/// Calls `f(tag<Space>{}, tag<Law>{}, tag<Damping>{})` with the compiled combination the
-/// scene asks for; throws fdem::invalid_parameter for a combination that is not compiled.
-template <class F> decltype(auto) dispatch(const fdem::scene& s, F&& f) {
-  using sp = fdem::solver_spec;
-  const bool ps = fdem::runs_plane_strain(s);
-  auto in_space = [&](auto law, auto damping) -> decltype(auto) {
-    if (ps) return f(tag<fdem::plane_strain>{}, law, damping);
-    return f(tag<fdem::space_3d>{}, law, damping);
-  };
-  if (s.solver.law == sp::mohr_coulomb && s.solver.damping == sp::local)
-    return in_space(tag<fdem::mohr_coulomb_law>{}, tag<fdem::local_damping>{});
-  if (s.solver.law == sp::mohr_coulomb && s.solver.damping == sp::kinetic)
-    return in_space(tag<fdem::mohr_coulomb_law>{}, tag<fdem::kinetic_damping>{});
-  if (s.solver.law == sp::mohr_coulomb && s.solver.damping == sp::viscous)
-    return in_space(tag<fdem::mohr_coulomb_law>{}, tag<fdem::viscous_damping>{});
-  if (s.solver.law == sp::mohr_coulomb && s.solver.damping == sp::adaptive)
-    return in_space(tag<fdem::mohr_coulomb_law>{}, tag<fdem::adaptive_damping>{});
-  if (s.solver.law == sp::elastic && s.solver.damping == sp::local)
-    return in_space(tag<fdem::linear_elastic_law>{}, tag<fdem::local_damping>{});
-  throw fdem::invalid_parameter(
-      std::string("fdem: solver law = ") + law_name(s.solver.law) +
-      ", damping = " + damping_name(s.solver.damping) +
-      " is not compiled into this runner; compiled: " + combinations_list());
+/// Calls `f(fdem::io::compiled_types<Space, Law, Damping>{})` with the compiled types the
+/// scene's options choose (fdem::io::dispatch_options); throws fdem::invalid_parameter for a
+/// combination that is not compiled. `f` returns an exit code.
+template <class F> int dispatch(const fdem::scene& s, F&& f) {
+  return fdem::io::dispatch_options(fdem::io::scene_options{}, s, fdem::io::compiled_types<>{},
+                                    std::forward<F>(f));
 }
 
 /// The scene's model in Space, built with the scene's lump rule, density-scaled if asked.
@@ -180,6 +121,30 @@ template <class Space> fdem::prepared_scene<Space> prepare(const fdem::scene& s)
   default:
     return fdem::prepare_scene<Space>(s, fdem::corner_rule{});
   }
+}
+
+/// What a built model says about the scene, for the options' checks (fdem::io::scene_facts).
+template <class Space> fdem::io::scene_facts scene_facts_of(const fdem::prepared_scene<Space>& p) {
+  const auto& m = p.sm.model;
+  fdem::io::scene_facts facts;
+  facts.plane_strain = Space::dim == 2;
+  facts.centroids = p.sm.section_centroid;
+  for (int b = 0; b < m.num_blocks(); ++b) {
+    facts.measures.push_back(m.measure(b));
+    facts.free.push_back(!m.is_fixed(b));
+  }
+  return facts;
+}
+
+/// Prints the options' warnings on the built model to stderr (what `fdem check` lists), unless
+/// quiet: a run goes on, but the user learns that a stage or a load does nothing.
+template <class Space>
+void print_option_warnings(const char* command, const fdem::scene& s,
+                           const fdem::prepared_scene<Space>& p, bool quiet) {
+  if (quiet) return;
+  const auto facts = scene_facts_of(p);
+  for (const auto& w : fdem::io::describe_options(fdem::io::scene_options{}, s, &facts).warnings)
+    std::cerr << "fdem " << command << ": warning: " << w << "\n";
 }
 
 // ---- progress
@@ -322,22 +287,36 @@ private:
 #if FDEM_RUNNER_HAS_VTK
 /// Writes the model's state as one ParaView stage (DIR/vtk/<name>_*.vtu|vtp, .pvd collections):
 /// time = `depth`; a later stage at the same depth replaces that entry.
+/// `mechanism`: per block, 1 moving in the stage's failure, 2 a loose block taken out (the
+/// blocks' "mechanism" array; empty: none written).
 template <class Model>
 void write_vtk_state(const runner_context& ctx, const std::string& name, const Model& m,
-                     double depth, const std::string& label) {
+                     double depth, const std::string& label,
+                     std::vector<std::int32_t> mechanism = {}) {
   if (!ctx.vtk) return;
   static std::unique_ptr<fdem::io::vtk_writer> writer;
   if (!writer) {
     fdem::io::make_directories(ctx.out + "/vtk");
     writer = std::make_unique<fdem::io::vtk_writer>(ctx.out + "/vtk", name);
   }
-  writer->write_stage(m, depth, label);
+  writer->write_stage(m, depth, label, std::move(mechanism));
 }
 #else
 template <class Model>
 void write_vtk_state(const runner_context&, const std::string&, const Model&, double,
-                     const std::string&) {}
+                     const std::string&, std::vector<std::int32_t> = {}) {}
 #endif
+
+/// A stage's per-block marks for ParaView: its mechanism's blocks 1, its loose blocks 2.
+template <class Model>
+std::vector<std::int32_t> mechanism_marks(const fdem::stage_record& r, const Model& m) {
+  std::vector<std::int32_t> marks(static_cast<std::size_t>(m.num_blocks()), 0);
+  for (const auto& b : r.mechanism.blocks)
+    marks[static_cast<std::size_t>(b.block)] = 1;
+  for (const auto& b : r.ignored.blocks)
+    marks[static_cast<std::size_t>(b.block)] = 2;
+  return marks;
+}
 
 /// The stage observer of a scene run (fdem::no_stage_observer's contract): moves the progress
 /// line from stage to stage and, with --vtk, writes each stage's end state as a ParaView step.
@@ -348,7 +327,9 @@ struct stage_reporter {
   void stage_starts(double depth) { line.stage_starts(depth); }
   template <class Model> void operator()(const fdem::stage_record& r, const Model& m) {
     line.stage_ends(r);
-    write_vtk_state(ctx, name, m, r.depth, fdem::to_string(r.relax.verdict));
+    if (ctx.vtk)
+      write_vtk_state(ctx, name, m, r.depth, fdem::to_string(r.relax.verdict),
+                      mechanism_marks(r, m));
   }
 };
 
@@ -367,15 +348,14 @@ inline int guarded(const char* command, const std::function<int()>& body) {
 }
 
 /// Registers `cmd`'s callback: load the scene, dispatch it onto its compiled combination and
-/// call `body(doc, tag<Space>, tag<Law>, tag<Damping>)`, its exit code the subcommand's.
+/// call `body(doc, fdem::io::compiled_types<Space, Law, Damping>{})`, its exit code the
+/// subcommand's.
 template <class Body>
 void on_scene(CLI::App& cmd, runner_context& ctx, int& exit_status, const char* name, Body body) {
   cmd.callback([&ctx, &exit_status, name, body] {
     exit_status = guarded(name, [&] {
       const auto doc = load_scene(ctx);
-      return dispatch(doc.scene, [&](auto space, auto law, auto damping) {
-        return static_cast<int>(body(doc, space, law, damping));
-      });
+      return dispatch(doc.scene, [&](auto types) { return static_cast<int>(body(doc, types)); });
     });
   });
 }
@@ -480,25 +460,144 @@ template <class Model> void model_counts(json& j, const Model& m) {
   j.integer("lump_points", static_cast<long long>(m.num_contacts()) * Model::space::points);
 }
 
-/// Stages as CSV: one row per stage in the order run.
-inline std::string stage_csv(const std::vector<fdem::stage_record>& history) {
+/// The name of material k of a scene's model: joint set k's, then the intact rock's.
+inline std::string material_name(const fdem::scene& s, int k) {
+  if (k >= 0 && static_cast<std::size_t>(k) < s.sets.size())
+    return s.sets[static_cast<std::size_t>(k)].name;
+  return "intact_rock";
+}
+
+/// A mechanism's slipping points by set, "set1:12;intact_rock:3" (CSV: no commas).
+inline std::string slip_sets_text(const fdem::failure_mechanism& m, const fdem::scene& s) {
+  std::string out;
+  for (const auto& e : m.slips)
+    out += (out.empty() ? "" : ";") + material_name(s, e.material) + ":" + std::to_string(e.points);
+  return out;
+}
+
+/// A number for a CSV cell, empty when NaN (no value).
+inline std::string csv_number(double v) {
+  if (std::isnan(v)) return "";
+  std::ostringstream os;
+  os << std::setprecision(10) << v;
+  return os.str();
+}
+
+/// The unit of a scene's block measures in outputs.
+inline const char* measure_unit(const fdem::scene& s) {
+  return fdem::runs_plane_strain(s) ? "m^3 per m of x (plane strain: the blocks' area)" : "m^3";
+}
+
+/// Stages as CSV: one row per stage in the order run. A stage that did not stand names its
+/// mechanism: the moving blocks' volume and centre, and the slipping points by set; loose blocks
+/// taken out below search.min_failure_volume_m3 are counted with their volume.
+inline std::string stage_csv(const std::vector<fdem::stage_record>& history, const fdem::scene& s) {
   example::csv out("order,depth_m,verdict,removed_blocks,steps,force_ratio,kinetic_ratio,"
-                   "max_displacement_m,moving_blocks,slip_points,wall_s");
+                   "max_displacement_m,moving_blocks,slip_points,wall_s,moving_volume_m3,"
+                   "moving_x_m,moving_y_m,moving_z_m,slip_sets,ignored_blocks,ignored_volume_m3");
   int k = 0;
-  for (const auto& r : history)
+  for (const auto& r : history) {
+    const auto& m = r.mechanism;
+    const bool failed = r.relax.verdict != fdem::verdict::stable;
     out.row(++k, r.depth, fdem::to_string(r.relax.verdict), r.removed, r.relax.steps, r.relax.ratio,
             r.relax.kinetic_ratio, r.relax.max_displacement, r.relax.moving_blocks.size(),
-            r.relax.slipping_points.size(), r.relax.wall_seconds);
+            r.relax.slipping_points.size(), r.relax.wall_seconds,
+            csv_number(failed ? m.measure : NAN), csv_number(m.centroid.x()),
+            csv_number(m.centroid.y()), csv_number(m.centroid.z()), slip_sets_text(m, s),
+            r.ignored.blocks.size(), csv_number(r.ignored.measure));
+  }
   return out.text();
 }
 
-/// Stages as a JSON array of {depth_m, verdict, steps, reason}.
-inline json stage_verdicts(const std::vector<fdem::stage_record>& history) {
+/// A point (x, y, z) as a JSON array (x null in plane strain).
+inline std::string json_point(const Eigen::Vector3d& p) {
+  return "[" + json::number(p.x()) + ", " + json::number(p.y()) + ", " + json::number(p.z()) + "]";
+}
+
+/// Blocks listed one by one in a mechanism's JSON (the largest displacements first).
+constexpr std::size_t mechanism_blocks_listed = 100;
+
+/// A mechanism as JSON: the moving mass (count, volume, centre, bounds), its blocks (up to
+/// mechanism_blocks_listed, largest displacement first) and the slipping points by set.
+inline json mechanism_json(const fdem::failure_mechanism& m, const fdem::scene& s) {
+  json j = json::object();
+  j.integer("moving_blocks", static_cast<long long>(m.blocks.size()));
+  j.num("volume_m3", m.measure).str("volume_unit", measure_unit(s));
+  j.add("centroid_m", json_point(m.centroid));
+  j.add("bounds_m", "[" + json_point(m.lo) + ", " + json_point(m.hi) + "]");
+  auto blocks = m.blocks;
+  std::stable_sort(blocks.begin(), blocks.end(),
+                   [](const auto& a, const auto& b) { return a.displacement > b.displacement; });
+  if (blocks.size() > mechanism_blocks_listed) blocks.resize(mechanism_blocks_listed);
+  std::string list;
+  for (const auto& b : blocks) {
+    json e = json::object();
+    e.integer("block", b.block).num("volume_m3", b.measure);
+    e.add("centroid_m", json_point(b.centroid)).num("displacement_m", b.displacement);
+    list += (list.empty() ? "" : ", ") + e.text();
+  }
+  j.integer("blocks_listed", static_cast<long long>(blocks.size()));
+  j.add("blocks", "[" + list + "]");
+  j.integer("slip_points", m.slipping_points);
+  std::string sets;
+  for (const auto& e : m.slips) {
+    json one = json::object();
+    one.str("set", material_name(s, e.material)).integer("material", e.material);
+    one.integer("points", e.points);
+    sets += (sets.empty() ? "" : ", ") + one.text();
+  }
+  j.add("slip_sets", "[" + sets + "]");
+  return j;
+}
+
+/// One line of a report naming a mechanism: "12 moving blocks, 35.2 m^3 per m of x (...) about
+/// (y 3.1, z 12.4) m; slipping on set1 (40 points), set2 (3 points)".
+inline std::string mechanism_text(const fdem::failure_mechanism& m, const fdem::scene& s) {
+  std::ostringstream os;
+  os << std::setprecision(3);
+  os << m.blocks.size() << " moving block" << (m.blocks.size() == 1 ? "" : "s");
+  if (!m.blocks.empty()) {
+    os << " of " << m.measure << " " << (fdem::runs_plane_strain(s) ? "m^3 per m" : "m^3")
+       << " about (";
+    if (!std::isnan(m.centroid.x())) os << "x " << m.centroid.x() << ", ";
+    os << "y " << m.centroid.y() << ", z " << m.centroid.z() << ") m";
+  }
+  os << "; " << m.slipping_points << " slipping point" << (m.slipping_points == 1 ? "" : "s");
+  std::string sets;
+  for (const auto& e : m.slips)
+    sets += (sets.empty() ? "" : ", ") + material_name(s, e.material) + " (" +
+            std::to_string(e.points) + ")";
+  if (!sets.empty()) os << " on " << sets;
+  return os.str();
+}
+
+/// The line saying a stage's loose blocks were taken out ("" when none).
+inline std::string ignored_text(const fdem::stage_record& r, const fdem::scene& s) {
+  if (r.ignored.blocks.empty()) return "";
+  std::ostringstream os;
+  os << std::setprecision(3) << r.ignored.blocks.size() << " loose block"
+     << (r.ignored.blocks.size() == 1 ? "" : "s") << " of " << r.ignored.measure << " "
+     << (fdem::runs_plane_strain(s) ? "m^3 per m" : "m^3")
+     << " failed on their own and were taken out (below search.min_failure_volume_m3 = "
+     << s.search.min_failure_volume << ")";
+  return os.str();
+}
+
+/// Stages as a JSON array of {depth_m, verdict, steps, reason}, with the mechanism of a stage that
+/// did not stand and the loose blocks a stage took out.
+inline json stage_verdicts(const std::vector<fdem::stage_record>& history, const fdem::scene& s) {
   json a = json::array();
   for (const auto& r : history) {
     json e = json::object();
     e.num("depth_m", r.depth).str("verdict", fdem::to_string(r.relax.verdict));
     e.integer("steps", r.relax.steps).str("reason", r.relax.reason);
+    if (r.relax.verdict != fdem::verdict::stable)
+      e.sub("mechanism", mechanism_json(r.mechanism, s));
+    if (!r.ignored.blocks.empty()) {
+      json ig = mechanism_json(r.ignored, s);
+      ig.num("min_failure_volume_m3", s.search.min_failure_volume);
+      e.sub("ignored_loose_blocks", ig);
+    }
     a.add("", e.text());
   }
   return a;

@@ -4,7 +4,7 @@
    "stage k of ~n, depth D m, steps S (total T), force ratio R, elapsed E s[, ETA X s]: verdict",
    matching critical_depth.csv row for row (depth, verdict, steps); one ParaView step file per
    stage run and a .pvd collection with one entry per distinct depth (time = depth), each naming
-   the last visit's file.
+   the last visit's file; each step's blocks mark the stage's failure mechanism.
 2. The same with --quiet: nothing on stderr, the same CSV.
 3. `fdem run SCENE`: "stage k of N" with N the plan's stage count, one line per stage.
 
@@ -85,6 +85,20 @@ for e in entries:
     want = steps[last_visit[float(e.get("timestep"))]]
     if e.get("file") != want:
         fail(f"depth {e.get('timestep')} names {e.get('file')}, not its last visit {want}")
+# A stage that did not stand marks its mechanism's blocks (cell array "mechanism" = 1), as many
+# as the CSV's moving_blocks; a stable stage marks none.
+for f, r in zip(steps, table):
+    grid = ET.parse(os.path.join(vtk, f)).getroot()
+    arrays = {a.get("Name"): a for a in grid.iter("DataArray")}
+    if "mechanism" not in arrays:
+        fail(f"{f}: no 'mechanism' cell array")
+    a = arrays["mechanism"]
+    if a.get("format") != "ascii":
+        continue  # binary arrays: the count is checked on ascii files (small scenes are ascii)
+    marked = sum(1 for v in a.text.split() if v == "1")
+    want = int(r["moving_blocks"]) if r["verdict"] != "stable" else 0
+    if marked != want:
+        fail(f"{f}: {marked} blocks marked moving, the CSV says {want} ({r['verdict']})")
 revisits = len(table) - len(depths)
 print(f"search: {len(table)} stages, {len(depths)} depths ({revisits} revisited), "
       f"{len(steps)} step files, progress lines match")

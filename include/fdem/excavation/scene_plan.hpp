@@ -102,7 +102,8 @@ inline double ground_height(const scene& s) {
 
 /// The deepest depth the scene's excavation reaches [m]: the procedure's (the ground's highest
 /// point above the toe for columns, the final depth for layers, the last label for polygons,
-/// 0 for none), capped by excavation.max_depth when that is set.
+/// 0 for none), capped by excavation.max_depth when that is set (polygons: the deepest label not
+/// deeper than it).
 inline double excavation_max_depth(const scene& s) {
   const auto& e = s.excavation;
   double top = 0;
@@ -116,7 +117,14 @@ inline double excavation_max_depth(const scene& s) {
     top = e.final_depth;
     break;
   case excavation_spec::polygons:
-    return e.stage_depths.empty() ? 0.0 : e.stage_depths.back();
+    top = e.stage_depths.empty() ? 0.0 : e.stage_depths.back();
+    break;
+  }
+  if (e.kind == excavation_spec::polygons && e.max_depth > 0) {
+    double kept = 0.0;
+    for (const double d : e.stage_depths)
+      if (d <= e.max_depth + 1e-9) kept = d;
+    return kept;
   }
   return e.max_depth > 0 ? std::min(e.max_depth, top) : top;
 }
@@ -164,7 +172,8 @@ inline stage_region excavation_region(const scene& s, double depth) {
 }
 
 /// The scene's stages: every excavation.step metres of depth up to excavation_max_depth (the
-/// last one at that depth), or one stage per polygon with its label.
+/// last one at that depth), or one stage per polygon with its label (those not deeper than
+/// excavation.max_depth when that is set).
 inline scene_plan excavation_plan_of(const scene& s) {
   validate(s);
   const auto& e = s.excavation;
@@ -172,7 +181,7 @@ inline scene_plan excavation_plan_of(const scene& s) {
   if (e.kind == excavation_spec::none) return p;
   if (e.kind == excavation_spec::polygons) {
     for (const double d : e.stage_depths)
-      p.push_back({d, excavation_region(s, d)});
+      if (e.max_depth <= 0 || d <= e.max_depth + 1e-9) p.push_back({d, excavation_region(s, d)});
     return p;
   }
   const double top = excavation_max_depth(s);

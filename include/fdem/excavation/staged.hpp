@@ -3,6 +3,7 @@
 // failed one, refined by restarting from the last stable state with smaller steps.
 #pragma once
 
+#include "fdem/excavation/mechanism.hpp"
 #include "fdem/excavation/procedure.hpp"
 #include "fdem/excavation/scene_plan.hpp"
 #include "fdem/integrate/relax.hpp"
@@ -26,6 +27,10 @@ struct stage_record {
   int removed = 0;                 ///< blocks this stage removed
   relax_result relax;              ///< the stage's relaxation (verdict, steps, slip points...)
   double monitor_displacement = 0; ///< total displacement of the monitored block [m], if any
+  failure_mechanism mechanism;     ///< what moved and slipped, when the stage did not stand
+  /// Loose blocks that failed on their own, below the scene's min_failure_volume, taken out of
+  /// the model during the stage (their fall is not the slope's failure); empty when none.
+  failure_mechanism ignored;
 };
 
 /// The stage observer a search or a run has when none is given: does nothing, compiles to nothing.
@@ -90,7 +95,18 @@ inline relax_options slope_relax_defaults(const scene& s, relax_options opt = {}
   return opt;
 }
 
-/// One stage: excavate `region` (a cut or a stage_region), start the stage, relax.
+namespace detail {
+/// Rounds of loose blocks a stage takes out before its failure counts whatever its size.
+constexpr int max_loose_rounds = 16;
+/// The least moving measure that counts as a failure (scene.search.min_failure_volume; the
+/// paper's slopes: 0, every failure counts).
+inline double min_failure_volume(const scene& s) { return s.search.min_failure_volume; }
+inline double min_failure_volume(const slope_scene&) { return 0.0; }
+} // namespace detail
+
+/// One stage: excavate `region` (a cut or a stage_region), start the stage, relax. A failure of
+/// loose blocks below the scene's min_failure_volume takes them out and relaxes on
+/// (stage_record::ignored).
 template <class SM, class Stepper, class Region>
 stage_record run_stage(SM& sm, Stepper& st, double depth, const Region& region,
                        const relax_options& opt, int monitor = -1) {
@@ -100,7 +116,35 @@ stage_record run_stage(SM& sm, Stepper& st, double depth, const Region& region,
   r.depth = depth;
   r.removed = excavate(sm, region);
   sm.model.begin_stage();
-  r.relax = relax(st, sm.model, slope_relax_defaults(sm.scene, opt));
+  const relax_options o = slope_relax_defaults(sm.scene, opt);
+  r.relax = relax(st, sm.model, o);
+  const double least = detail::min_failure_volume(sm.scene);
+  // A failure of loose blocks below the least volume: they are taken out and the stage relaxes
+  // on (displacements still from the stage's start), until it stands or a larger mass moves.
+  for (int round = 0; round < detail::max_loose_rounds && least > 0; ++round) {
+    if (r.relax.verdict != verdict::failed || r.relax.moving_blocks.empty()) break;
+    auto loose = mechanism_of(sm.model, r.relax);
+    if (!(loose.measure < least)) break;
+    sm.model.remove(r.relax.moving_blocks);
+    r.ignored.blocks.insert(r.ignored.blocks.end(), loose.blocks.begin(), loose.blocks.end());
+    r.ignored.measure += loose.measure;
+    const long steps_before = r.relax.steps;
+    const double wall_before = r.relax.wall_seconds;
+    r.relax = relax(st, sm.model, o);
+    r.relax.steps += steps_before;
+    r.relax.wall_seconds += wall_before;
+  }
+  if (!r.ignored.blocks.empty()) {
+    Eigen::Vector3d w = Eigen::Vector3d::Zero();
+    r.ignored.lo = r.ignored.hi = r.ignored.blocks.front().centroid;
+    for (const auto& b : r.ignored.blocks) {
+      w += b.measure * b.centroid;
+      r.ignored.lo = r.ignored.lo.cwiseMin(b.centroid);
+      r.ignored.hi = r.ignored.hi.cwiseMax(b.centroid);
+    }
+    r.ignored.centroid = w / r.ignored.measure;
+  }
+  if (r.relax.verdict != verdict::stable) r.mechanism = mechanism_of(sm.model, r.relax);
   if (monitor >= 0) r.monitor_displacement = sm.model.displacement(monitor).norm();
   return r;
 }

@@ -61,6 +61,9 @@ struct vtk_stage_info {
   double depth = NAN; ///< excavation depth [m]; NaN: not a stage (no TimeValue written)
   int index = -1;     ///< stage number, -1 for none
   std::string label;
+  /// Per block (empty: not written): 1 moving in the stage's failure mechanism, 2 a loose block
+  /// the stage took out (shown with vtk_removed::flag), 0 otherwise; the blocks' "mechanism".
+  std::vector<std::int32_t> mechanism;
 };
 
 namespace detail {
@@ -224,11 +227,13 @@ std::string blocks_vtu(const model<Space, T>& m, const vtk_options& opt = {},
     offsets.push_back(static_cast<std::int64_t>(conn.size()));
   }
 
-  std::vector<std::int32_t> id, state, dofs, sets;
+  std::vector<std::int32_t> id, state, dofs, sets, mechanism;
   std::vector<T> u, su, v, th, w;
   std::vector<double> measure;
+  const bool marks = stage.mechanism.size() == static_cast<std::size_t>(m.num_blocks());
   for (int b : blocks) {
     id.push_back(b);
+    if (marks) mechanism.push_back(stage.mechanism[static_cast<std::size_t>(b)]);
     state.push_back(detail::block_state(m, b));
     dofs.push_back(static_cast<std::int32_t>(m.fixed_dofs(b)));
     detail::push3(u, detail::to_world(m.displacement(b)));
@@ -267,6 +272,7 @@ std::string blocks_vtu(const model<Space, T>& m, const vtk_options& opt = {},
   doc.array("angular_velocity_rad_per_s", 3, w);
   doc.array(is3d ? "volume_m3" : "area_m2", 1, measure);
   doc.array("joint_sets", 1, sets);
+  if (marks) doc.array("mechanism", 1, mechanism);
   doc.close();
   detail::points_and_cells(doc, xyz, "Cells", conn, offsets);
   doc.array("types", 1, types);
@@ -469,12 +475,13 @@ public:
     make_directories(dir_);
   }
 
-  /// Writes the model's current state as stage number stages() at excavation `depth` [m].
+  /// Writes the model's current state as stage number stages() at excavation `depth` [m];
+  /// `mechanism`: per block, as vtk_stage_info::mechanism (empty: no such array).
   template <class Space, class T>
-  vtk_stage_files write_stage(const model<Space, T>& m, double depth,
-                              const std::string& label = {}) {
+  vtk_stage_files write_stage(const model<Space, T>& m, double depth, const std::string& label = {},
+                              std::vector<std::int32_t> mechanism = {}) {
     fdem::detail::require_finite("vtk stage depth [m]", depth);
-    const vtk_stage_info info{depth, stages_, label};
+    const vtk_stage_info info{depth, stages_, label, std::move(mechanism)};
     char number[16];
     std::snprintf(number, sizeof number, "%04d", stages_);
     const std::string stem = base_ + "_", tail = std::string("_") + number;

@@ -144,6 +144,10 @@ inline void validate(const scene& s) {
     require_field(e.stage_depths.size() == e.stage_polygons.size(),
                   "scene.excavation.stage_depths count", e.stage_depths.size(),
                   "must be one depth label per stage polygon");
+    require_field(e.max_depth == 0 || e.stage_depths.empty() ||
+                      e.max_depth >= e.stage_depths.front() - 1e-9,
+                  "scene.excavation.max_depth [m]", e.max_depth,
+                  "must be 0 or at least the first stage's depth label (no stage would run)");
     for (std::size_t k = 0; k < e.stage_polygons.size(); ++k) {
       detail::validate_polygon(e.stage_polygons[k],
                                "scene.excavation.stage_polygons[" + std::to_string(k) + "]", false);
@@ -185,6 +189,9 @@ inline void validate(const scene& s) {
                 s.search.step, "must be finite and > 0");
   require_field(std::isfinite(s.search.resolution) && s.search.resolution > 0,
                 "scene.search.resolution [m]", s.search.resolution, "must be finite and > 0");
+  require_field(std::isfinite(s.search.min_failure_volume) && s.search.min_failure_volume >= 0,
+                "scene.search.min_failure_volume [m^3]", s.search.min_failure_volume,
+                "must be finite and >= 0 (0: every failure counts)");
   require_field(s.search.march_back >= 0, "scene.search.march_back", s.search.march_back,
                 "must be >= 0");
   require_field(s.dimension >= dimension_choice::automatic &&

@@ -11,6 +11,7 @@
 #include "fdem/integrate/relax.hpp"
 #include "fdem/rockmass/joint_set.hpp"
 #include "fdem/rockmass/material.hpp"
+#include "fdem/scene/option_values.hpp"
 #include "fdem/scene/slope_geometry.hpp"
 
 #include <Eigen/Core>
@@ -107,6 +108,10 @@ struct search_spec {
   double resolution = 1.0; ///< [m] final bracket width
   bool march = true;       ///< refine by marching at the resolution (else bisect)
   int march_back = 3;      ///< coarse stable stages to back off before marching
+  /// A stage whose moving blocks measure less than this in all [m^3; plane strain: m^3 per metre
+  /// of x, the blocks' area] is not a failure of the slope: the loose blocks are taken out and
+  /// the stage relaxes on (stage_record::ignored). 0: every failure counts.
+  double min_failure_volume = 0.0;
 };
 
 /// A whole scene.
@@ -133,6 +138,8 @@ struct scene {
   /// Set by the paper presets: the Fig. 2 / Fig. 10 geometry the scene came from, so that the
   /// excavation regions and the LEM are computed exactly as the paper examples compute them.
   std::optional<slope_geometry> slope;
+  /// The options beyond this description (water, earthquake, loads, bolts), by option name.
+  option_values options;
 };
 
 } // namespace fdem
