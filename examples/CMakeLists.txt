@@ -147,6 +147,15 @@ if(FDEM_BUILD_TESTS)
     fdem_runner_test(critical_depth.loose_blocks 0 "" critical-depth
       ${test_scenes}/small_slope_loose.toml --quiet)
     set(FDEM_RUNNER_TEST_EXTRA "")
+    set(FDEM_RUNNER_TEST_EXTRA "-DEXPECT_STDOUT=combination +plane_strain / mohr_coulomb / local / corner / joint_water / pseudo_static / surcharge / double.*water +level z_w 6 m, gamma_w 9.81 kN/m\\^3.*seismic +kh 0.1, kv 0 \\(up\\), every stage.*loads +20 kN/m at y 20 m; 15 kPa over y 17..23 m")
+    fdem_runner_test(check.effects 0 "" check ${test_scenes}/small_slope_effects.toml)
+    set(FDEM_RUNNER_TEST_EXTRA "-DEXPECT_STDOUT=warning +the water surface touches no block")
+    fdem_runner_test(check.water_below_rock 0 "" check ${test_scenes}/water_below_rock.toml)
+    set(effects "${CMAKE_CURRENT_BINARY_DIR}/runner_tests/run.effects")
+    set(FDEM_RUNNER_TEST_EXTRA "-DEXPECT_STDOUT=depth 0 m: stable"
+        "-DCREATED=${effects}/run.csv\;${effects}/run.json")
+    fdem_runner_test(run.effects 0 "" run ${test_scenes}/small_slope_effects.toml --quiet)
+    set(FDEM_RUNNER_TEST_EXTRA "")
     fdem_runner_test(check.missing_file 2 "File does not exist" check ${test_scenes}/none.toml)
     fdem_runner_test(check.threads_abc 2 "--threads: 'abc' is not a thread count"
       check ${scenes}/sect41.toml --threads abc)

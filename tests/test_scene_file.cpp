@@ -152,6 +152,33 @@ std::vector<bad_case> bad_cases() {
               "polygon_m = [[-1, 10], [5, 10], [5, 40], [-1, 40]]\ndepth_m = 2\n",
        "case.toml:12:15: excavation.max_depth_m = 0.5 is invalid: is shallower than the first "
        "stage's depth_m = 2: no stage would run"},
+      {"water surface not single-valued", base + "[water]\npoints_m = [[0, 5], [20, 8], [10, 9]]\n",
+       "case.toml:11:30: water.points_m[3] = [ 10, 9 ] is invalid: y must increase from point to "
+       "point (the surface must be single-valued: one z_w above each y)"},
+      {"water surface leaving the section", base + "[water]\npoints_m = [[-5, 5], [40, 8]]\n",
+       "case.toml:11:13: water.points_m[1] = [ -5, 5 ] is invalid: leaves the section: y must be "
+       "within the section's [0, 40] m"},
+      {"water without a surface", base + "[water]\ngamma_w_kn_per_m3 = 10\n",
+       "case.toml:10:1: [water]: give exactly one of level_m (a horizontal water level, m) and "
+       "points_m"},
+      {"gamma_w zero", base + "[water]\nlevel_m = 10\ngamma_w_kn_per_m3 = 0\n",
+       "case.toml:12:21: water.gamma_w_kn_per_m3 = 0 is invalid: must be > 0 kN/m^3"},
+      {"kh of 1", base + "[seismic]\nkh = 1\n",
+       "case.toml:11:6: seismic.kh = 1 is invalid: must be in [0, 1)"},
+      {"negative kh", base + "[seismic]\nkh = -0.1\n",
+       "case.toml:11:6: seismic.kh = -0.1 is invalid: must be in [0, 1)"},
+      {"kv nan", base + "[seismic]\nkv = nan\n",
+       "case.toml:11:6: seismic.kv = nan is invalid: must be in [0, 1)"},
+      {"load off the ground surface",
+       base + "[[loads]]\nkind = \"line\"\ny_m = 50\nforce_kn_per_m = 100\n",
+       "case.toml:12:7: loads[1].y_m = 50 is invalid: is off the ground surface: must be within "
+       "the section's y range [0, 40] m"},
+      {"load of zero extent",
+       base + "[[loads]]\nkind = \"pressure\"\ny0_m = 25\ny1_m = 25\npressure_kpa = 50\n",
+       "case.toml:13:8: loads[1].y1_m = 25 is invalid: must exceed y0_m = 25 (a pressure of zero "
+       "extent)"},
+      {"load of zero force", base + "[[loads]]\nkind = \"line\"\ny_m = 25\nforce_kn_per_m = 0\n",
+       "case.toml:13:18: loads[1].force_kn_per_m = 0 is invalid: must be > 0 kN/m"},
       {"negative least failure volume", base + "[search]\nmin_failure_volume_m3 = -1\n",
        "case.toml:11:25: search.min_failure_volume_m3 = -1 is invalid: must be >= 0 m^3 (plane "
        "strain: m^3 per m)"},
@@ -624,4 +651,68 @@ TEST_CASE("a failed stage names its mechanism; loose blocks below the least volu
   CHECK(h2[3].relax.verdict == verdict::failed);
   CHECK(h2[3].mechanism.measure >= loose.search.min_failure_volume);
   CHECK(h2[3].ignored.blocks.empty());
+}
+
+// ---- effects: [water], [seismic], [[loads]]
+// -------------------------------------------------------
+
+TEST_CASE("the effect tables parse into fdem's effects and act in every stage",
+          "[scene_file][effects]") {
+  const auto doc =
+      io::parse_scene_file(std::string(FDEM_SOURCE_DIR) + "/tests/scenes/small_slope_effects.toml");
+  const auto& s = doc.scene;
+  REQUIRE(scene_water(s));
+  CHECK(scene_water(s)->tables.front().is_level());
+  CHECK(scene_water(s)->tables.front().at(0, 3) == 6.0);
+  CHECK(scene_water(s)->unit_weight == 9.81e3);
+  REQUIRE(scene_seismic(s));
+  CHECK(scene_seismic(s)->kh == 0.1);
+  CHECK(scene_seismic(s)->kv == 0.0);
+  REQUIRE(scene_loads(s));
+  REQUIRE(scene_loads(s)->size() == 2);
+  CHECK((*scene_loads(s))[0].lines.at(0).force == 20e3);
+  CHECK((*scene_loads(s))[1].pressures.at(0).pressure == 15e3);
+  CHECK(io::combination_of(io::scene_options{}, s) ==
+        "plane_strain / mohr_coulomb / local / corner / joint_water / pseudo_static / surcharge "
+        "/ double");
+
+  // Stage 0 under all three: pore pressures at the lump points below z_w = 6 m, loads on blocks;
+  // every load finds blocks (the check's report says so) and all of it is placed.
+  auto p = prepare_scene<plane_strain>(s);
+  const auto report = scene_effect_report(p.sm.model, s);
+  REQUIRE(report.notes.size() == 4); // the water, the earthquake, the two loads
+  for (const auto& n : report.notes) {
+    INFO(n.effect << ": " << n.what);
+    CHECK(n.touched());
+    CHECK(n.complete());
+  }
+  auto st = scene_stepper(s);
+  run_stages(p, st, no_stage_observer{}, true, 0);
+  CHECK(p.sm.model.has_pore_pressures());
+  CHECK(p.sm.model.has_external_loads());
+
+  // A dry scene is never given loads: it runs the code it ran before the effects.
+  fdem::scene dry = s;
+  dry.options = {};
+  auto q = prepare_scene<plane_strain>(dry);
+  auto st2 = scene_stepper(dry);
+  run_stages(q, st2, no_stage_observer{}, true, 0);
+  CHECK_FALSE(q.sm.model.has_pore_pressures());
+  CHECK_FALSE(q.sm.model.has_external_loads());
+}
+
+TEST_CASE("an earthquake does not deepen the critical depth", "[scene_file][effects]") {
+  // The small slope dry and under kh 0.2 (out of the face): the pseudo-static force only adds
+  // to what drives the face blocks out, so Ds cannot grow (at the search's 2 m resolution).
+  const auto doc =
+      io::parse_scene_file(std::string(FDEM_SOURCE_DIR) + "/tests/scenes/small_slope.toml");
+  fdem::scene quake = doc.scene;
+  pseudo_static q;
+  q.kh = 0.2;
+  quake.options.set(scene_effect_names::seismic, q);
+  const auto dry = critical_depth<plane_strain>(doc.scene);
+  const auto wet = critical_depth<plane_strain>(quake);
+  REQUIRE(dry.result.found);
+  REQUIRE(wet.result.found);
+  CHECK(wet.result.depth <= dry.result.depth);
 }

@@ -13,6 +13,7 @@ int search(const fdem::io::scene_document& doc, runner_context& ctx) {
   progress_line line(ctx.quiet);
   auto p = prepare<Space>(s);
   print_option_warnings("critical-depth", s, p, ctx.quiet);
+  write_water_surface(ctx, s);
   line.plan(fdem::critical_depth_stage_estimate(p),
             s.excavation.kind != fdem::excavation_spec::polygons);
   progress_stepper<Law, Damping> st(fdem::scene_stepper<Law, Damping>(s), line);

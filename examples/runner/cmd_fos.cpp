@@ -75,6 +75,7 @@ int fos(const fdem::io::scene_document& doc, const fos_request& rq, runner_conte
   };
   auto p = prepare<Space>(s);
   print_option_warnings("fos", s, p, ctx.quiet);
+  write_water_surface(ctx, s);
   if (!ctx.quiet)
     std::cerr << "fdem fos: " << s.name << ": " << combination_text(s) << ", "
               << p.sm.model.num_blocks() << " blocks, " << p.sm.model.num_contacts()

@@ -15,6 +15,7 @@ int run(const fdem::io::scene_document& doc, runner_context& ctx, bool through) 
   line.plan(stages, false);
   auto p = prepare<Space>(s);
   print_option_warnings("run", s, p, ctx.quiet);
+  write_water_surface(ctx, s);
   progress_stepper<Law, Damping> st(fdem::scene_stepper<Law, Damping>(s), line);
   if (!ctx.quiet)
     std::cerr << "fdem run: " << s.name << ": " << combination_text(s) << ", "

@@ -133,6 +133,7 @@ template <class Space> fdem::io::scene_facts scene_facts_of(const fdem::prepared
     facts.measures.push_back(m.measure(b));
     facts.free.push_back(!m.is_fixed(b));
   }
+  facts.effects = fdem::scene_effect_report(m, p.sm.scene);
   return facts;
 }
 
@@ -306,6 +307,27 @@ template <class Model>
 void write_vtk_state(const runner_context&, const std::string&, const Model&, double,
                      const std::string&, std::vector<std::int32_t> = {}) {}
 #endif
+
+/// With --vtk and a scene with water: its phreatic surface as DIR/vtk/<name>_water.vtp (the
+/// polyline z_w(y) over the section, extruded along x in 3D).
+inline void write_water_surface(const runner_context& ctx, const fdem::scene& s) {
+#if FDEM_RUNNER_HAS_VTK
+  const auto* w = fdem::scene_water(s);
+  if (!ctx.vtk || !w) return;
+  double y0 = HUGE_VAL, y1 = -HUGE_VAL;
+  for (const auto& v : s.section) {
+    y0 = std::min(y0, v.x());
+    y1 = std::max(y1, v.x());
+  }
+  fdem::io::make_directories(ctx.out + "/vtk");
+  fdem::io::write_file_atomic(ctx.out + "/vtk/" + s.name + "_water.vtp",
+                              fdem::io::water_surface_vtp(w->tables.back(), y0, y1, s.length_x,
+                                                          !fdem::runs_plane_strain(s)));
+#else
+  (void)ctx;
+  (void)s;
+#endif
+}
 
 /// A stage's per-block marks for ParaView: its mechanism's blocks 1, its loose blocks 2.
 template <class Model>

@@ -9,6 +9,7 @@
 #include "fdem/integrate/relax.hpp"
 #include "fdem/io/checkpoint_file.hpp"
 #include "fdem/scene/build.hpp"
+#include "fdem/scene/scene_effects.hpp"
 #include "fdem/scene/slope.hpp"
 
 #include <chrono>
@@ -102,6 +103,12 @@ constexpr int max_loose_rounds = 16;
 /// paper's slopes: 0, every failure counts).
 inline double min_failure_volume(const scene& s) { return s.search.min_failure_volume; }
 inline double min_failure_volume(const slope_scene&) { return 0.0; }
+/// The scene's effects at the stage at `depth` (fdem/scene/scene_effects.hpp); the paper's
+/// slopes have none.
+template <class SM> void apply_stage_effects(SM& sm, double depth) {
+  if constexpr (std::is_same_v<std::decay_t<decltype(sm.scene)>, scene>)
+    apply_scene_effects(sm.model, sm.scene, depth);
+}
 } // namespace detail
 
 /// One stage: excavate `region` (a cut or a stage_region), start the stage, relax. A failure of
@@ -115,6 +122,7 @@ stage_record run_stage(SM& sm, Stepper& st, double depth, const Region& region,
   stage_record r;
   r.depth = depth;
   r.removed = excavate(sm, region);
+  detail::apply_stage_effects(sm, depth);
   sm.model.begin_stage();
   const relax_options o = slope_relax_defaults(sm.scene, opt);
   r.relax = relax(st, sm.model, o);
@@ -126,6 +134,7 @@ stage_record run_stage(SM& sm, Stepper& st, double depth, const Region& region,
     auto loose = mechanism_of(sm.model, r.relax);
     if (!(loose.measure < least)) break;
     sm.model.remove(r.relax.moving_blocks);
+    detail::apply_stage_effects(sm, depth); // the water and the loads on what is left
     r.ignored.blocks.insert(r.ignored.blocks.end(), loose.blocks.begin(), loose.blocks.end());
     r.ignored.measure += loose.measure;
     const long steps_before = r.relax.steps;

@@ -5,6 +5,7 @@
 // reader, the runner's check and its dispatch walk that list. Needs toml++.
 #pragma once
 
+#include "fdem/effects/block_loads.hpp"
 #include "fdem/io/toml_reader.hpp"
 #include "fdem/scene/scene.hpp"
 
@@ -44,6 +45,8 @@ struct scene_facts {
   std::vector<double> measures;
   std::vector<bool> free;
   bool plane_strain = true;
+  /// What the scene's effects would load on the model as built (fdem::scene_effect_report).
+  effects_report effects;
 };
 
 /// What `fdem check` prints of the options: rows (a label and its text, in list order) and

@@ -286,7 +286,8 @@ std::string blocks_vtu(const model<Space, T>& m, const vtk_options& opt = {},
 /// The lump points of the active contacts as the text of a .vtp file (one vertex each, at its
 /// initial position): point data contact_id, point_index, block_i, block_j, material,
 /// normal_force_N (compression positive), shear_force_N (on block j, world axes),
-/// normal_stress_Pa, shear_stress_Pa, area_m2, opening_m, normal, slipping, broken and
+/// normal_stress_Pa, shear_stress_Pa, area_m2, opening_m, normal, slipping, broken,
+/// pore_pressure_Pa (only when the model has pore pressures: a scene with water) and
 /// displacement_m (mean of the two blocks' motion there). Plane strain forces are per metre
 /// along x and areas are lengths times 1 m.
 template <class Space, class T>
@@ -297,6 +298,7 @@ std::string points_vtp(const model<Space, T>& m, const vtk_options& opt = {},
   std::vector<std::int32_t> contact, index, bi, bj, material;
   std::vector<T> fn, fs, sn, ss, area, opening, normal, disp;
   std::vector<std::uint8_t> slipping, broken;
+  std::vector<T> pore; // written only when the model has pore pressures (a scene with water)
   std::vector<std::int64_t> conn, offsets;
   for (int c : m.active_contacts()) {
     const Eigen::Vector3d n = detail::to_world(m.contact_normal(c));
@@ -325,6 +327,7 @@ std::string points_vtp(const model<Space, T>& m, const vtk_options& opt = {},
       detail::push3(disp, detail::to_world(mean));
       const std::uint8_t flags = m.point_flags(c, k);
       slipping.push_back((flags & point_slipping) ? 1 : 0);
+      if (m.has_pore_pressures()) pore.push_back(static_cast<T>(m.point_pore_pressure(c, k)));
       broken.push_back((flags & point_broken) ? 1 : 0);
     }
   }
@@ -348,6 +351,7 @@ std::string points_vtp(const model<Space, T>& m, const vtk_options& opt = {},
   doc.array("normal", 3, normal);
   doc.array("slipping", 1, slipping);
   doc.array("broken", 1, broken);
+  if (m.has_pore_pressures()) doc.array("pore_pressure_Pa", 1, pore);
   doc.array("displacement_m", 3, disp);
   doc.close();
   detail::points_and_cells(doc, xyz, "Verts", conn, offsets);
@@ -450,6 +454,54 @@ inline std::string pvd_text(const std::vector<pvd_entry>& entries) {
   }
   s += "  </Collection>\n</VTKFile>\n";
   return s;
+}
+
+/// A phreatic surface as the text of a .vtp file: the polyline z_w(y) at x = 0 over [y0, y1]
+/// (plane strain), or that polyline extruded over x in [0, length_x] as a strip of quads (3D), in
+/// model axes; point data water_level_m (z_w). `table.at(x, y)` is sampled at its breaks and at
+/// `samples` points between y0 and y1.
+template <class Table>
+std::string water_surface_vtp(const Table& table, double y0, double y1, double length_x,
+                              bool three_d, int samples = 64) {
+  std::vector<double> ys{y0, y1};
+  for (int k = 1; k < samples; ++k)
+    ys.push_back(y0 + (y1 - y0) * k / samples);
+  for (const auto& p : table.points())
+    if (p.x() > y0 && p.x() < y1) ys.push_back(p.x());
+  std::sort(ys.begin(), ys.end());
+  ys.erase(std::unique(ys.begin(), ys.end()), ys.end());
+  std::vector<double> xyz, level;
+  std::vector<std::int64_t> conn, offsets;
+  const int rows = three_d ? 2 : 1;
+  for (int r = 0; r < rows; ++r)
+    for (double y : ys) {
+      const double x = r == 0 ? 0.0 : length_x, z = table.at(x, y);
+      xyz.insert(xyz.end(), {x, y, z});
+      level.push_back(z);
+    }
+  const auto n = static_cast<std::int64_t>(ys.size());
+  if (three_d) {
+    for (std::int64_t i = 0; i + 1 < n; ++i) {
+      conn.insert(conn.end(), {i, i + 1, n + i + 1, n + i});
+      offsets.push_back(static_cast<std::int64_t>(conn.size()));
+    }
+  } else {
+    for (std::int64_t i = 0; i < n; ++i)
+      conn.push_back(i);
+    offsets.push_back(n);
+  }
+  detail::vtk_document doc("PolyData", false);
+  doc.open("PolyData");
+  doc.open("Piece", " NumberOfPoints=\"" + std::to_string(xyz.size() / 3) +
+                        "\" NumberOfVerts=\"0\"" + " NumberOfLines=\"" +
+                        std::string(three_d ? "0" : "1") +
+                        "\" NumberOfStrips=\"0\" NumberOfPolys=\"" +
+                        std::to_string(three_d ? n - 1 : 0) + "\"");
+  doc.open("PointData", " Scalars=\"water_level_m\"");
+  doc.array("water_level_m", 1, level);
+  doc.close();
+  detail::points_and_cells(doc, xyz, three_d ? "Polys" : "Lines", conn, offsets);
+  return doc.finish();
 }
 
 /// The files one stage wrote (empty faces path when vtk_options::faces is off).
