@@ -4,6 +4,7 @@
 // leave no temporary file behind.
 #include "core_scenes.hpp"
 
+#include <fdem/effects/water_table.hpp>
 #include <fdem/io/vtk.hpp>
 
 #include <catch2/catch.hpp>
@@ -134,4 +135,17 @@ TEST_CASE("vtk_writer reports an unwritable directory, naming the path") {
   CHECK_THROWS_WITH(io::write_blocks_vtu(two_blocks(), (dir / "file" / "b.vtu").string()),
                     Catch::Contains((dir / "file" / "b.vtu").string()));
   fs::remove_all(dir);
+}
+
+TEST_CASE("the water surface file: the polyline through its breaks, extruded in 3D") {
+  const auto w = fdem::water_table::section({{0.0, 2.0}, {5.0, 6.0}, {10.0, 6.0}});
+  const std::string line = io::water_surface_vtp(w, 0.0, 10.0, 20.0, false, 4);
+  // Samples at 0, 2.5, 5, 7.5, 10 (the break at 5 among them): five points on one line.
+  CHECK(line.find("NumberOfPoints=\"5\"") != std::string::npos);
+  CHECK(line.find("NumberOfLines=\"1\"") != std::string::npos);
+  CHECK(line.find("Name=\"water_level_m\"") != std::string::npos);
+  CHECK(line.find("2 4 6 6 6") != std::string::npos); // z_w at the samples, linear between breaks
+  const std::string strip = io::water_surface_vtp(w, 0.0, 10.0, 20.0, true, 4);
+  CHECK(strip.find("NumberOfPoints=\"10\"") != std::string::npos); // x = 0 and x = 20
+  CHECK(strip.find("NumberOfPolys=\"4\"") != std::string::npos);
 }
