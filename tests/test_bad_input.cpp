@@ -1,4 +1,4 @@
-// Bad input (issue 7): every parameter out of its domain is refused with fdem::invalid_parameter
+// Bad input: every parameter out of its domain is refused with fdem::invalid_parameter
 // whose message names the parameter and the bad value, before it can turn into a NaN, a hang or
 // a silent wrong answer; conditions that are legitimate but have no answer (LEM theta <= phi, a
 // model with nothing fixed) are reported, not thrown.
@@ -343,7 +343,7 @@ TEST_CASE("a model with no fixed block under gravity is allowed and reports fail
   REQUIRE_THROWS_WITH(fdem::relax(st, m), Contains("unbalanced-force reference [N] = 0"));
 }
 
-// ---- inputs validated by this issue's audit ----------------------------------------------------
+// ---- relaxation, stepper, model and lump-rule parameters ----------------------------------------
 
 TEST_CASE("relax_options out of range are refused by name", "[bad_input]") {
   const fdem::relax_options base{};

@@ -2,7 +2,8 @@
 // memory is refused by the library before it allocates, with its estimate) and prints what a
 // run would use: space, combination, blocks, contacts, lump points, memory, time step, and every
 // option's rows (stages, search, effects) with its warnings (a stage that removes no block).
-// Writes nothing.
+// With --relax-start it also relaxes stage 0 (the unexcavated scene, by the scene's
+// initial_state) and prints each set's broken and slipping lump points. Writes nothing.
 #include "cmd_check.hpp"
 
 #include "fdem/excavation/scene_plan.hpp"
@@ -14,7 +15,8 @@ namespace runner {
 
 namespace {
 
-template <class Space> void report(const fdem::io::scene_document& doc, const runner_context& ctx) {
+template <class Space, class Law, class Damping>
+int report(const fdem::io::scene_document& doc, const runner_context& ctx, bool relax_start) {
   const auto& s = doc.scene;
   auto p = prepare<Space>(s);
   const auto& m = p.sm.model;
@@ -49,8 +51,22 @@ template <class Space> void report(const fdem::io::scene_document& doc, const ru
   for (const auto& w : options.warnings)
     row("warning") << w << "\n";
   os << std::setprecision(2) << std::fixed;
+  row("initial state") << fdem::to_string(s.solver.start.method);
+  if (s.solver.start.method == fdem::initial_state::ramped)
+    os << " (gravity over " << s.solver.start.ramp_steps << " steps)";
+  os << "\n";
+  int status = exit_ok;
+  if (relax_start) {
+    auto st = fdem::scene_stepper<Law, Damping>(s);
+    const auto r0 = fdem::run_start(p.sm, st, p.relax, s.solver.start);
+    row("start") << fdem::to_string(r0.relax.verdict) << " in " << r0.relax.steps << " steps, "
+                 << r0.relax.wall_seconds << " s (" << r0.relax.reason << ")\n";
+    os << start_state_text(s, r0);
+    if (r0.relax.verdict == fdem::verdict::undecided) status = exit_no_answer;
+  }
   row("check time") << ctx.clock.seconds() << " s\n";
   std::cout << os.str();
+  return status;
 }
 
 } // namespace
@@ -58,9 +74,13 @@ template <class Space> void report(const fdem::io::scene_document& doc, const ru
 void add_check_command(CLI::App& app, runner_context& ctx, int& exit_status) {
   auto* cmd = app.add_subcommand("check", "validate a scene and print what a run would use");
   add_common_options(*cmd, ctx);
+  static bool relax_start = false;
+  cmd->add_flag("--relax-start", relax_start,
+                "also relax stage 0 (the unexcavated scene) and print each set's broken and "
+                "slipping lump points");
   on_scene(*cmd, ctx, exit_status, "check", [&ctx](const auto& doc, auto types) {
-    report<typename decltype(types)::space>(doc, ctx);
-    return exit_ok;
+    using C = decltype(types);
+    return report<typename C::space, typename C::law, typename C::damping>(doc, ctx, relax_start);
   });
 }
 

@@ -46,6 +46,7 @@ int search(const fdem::io::scene_document& doc, runner_context& ctx) {
       break;
     }
   j.sub("result", result);
+  if (!r.history.empty()) j.sub("start_state", start_state_json(s, r.history.front()));
   j.sub("stages", stage_verdicts(r.history, s));
   j.num("wall_seconds", wall);
   const std::string csv = write_result(ctx, "critical_depth.csv", stage_csv(r.history, s));
@@ -67,6 +68,7 @@ int search(const fdem::io::scene_document& doc, runner_context& ctx) {
     if (!h.ignored.blocks.empty())
       os << "depth " << h.depth << " m: " << ignored_text(h, s) << "\n";
   os << "stages " << r.stages << ", steps " << r.steps << "\n";
+  if (!r.history.empty()) os << start_state_text(s, r.history.front());
   print_report(os, wall, {csv, js});
   return r.found ? exit_ok : exit_no_answer;
 }

@@ -127,7 +127,7 @@ struct seismic_option : scene_option_defaults {
     pseudo_static q;
     q.kh = t->number("kh", 0.0, value_range::half_open(0, 1));
     q.kv = t->number("kv", 0.0, value_range::half_open(0, 1));
-    q.kv_down = t->choice("kv_direction", 0, {"up", "down"}) == 1;
+    if (t->choice("kv_direction", 0, {"up", "down"}) == 1) q.kv = -q.kv; // fdem's kv: + up
     if (t->has("azimuth_deg")) {
       if (runs_plane_strain(doc.scene))
         t->fail(t->node_of("azimuth_deg"), "azimuth_deg",
@@ -144,8 +144,8 @@ struct seismic_option : scene_option_defaults {
   static void describe(const fdem::scene& s, const scene_facts*, option_report& r) {
     const auto* q = scene_seismic(s);
     if (!q) return;
-    r.row("seismic", "kh " + check_number(q->kh) + ", kv " + check_number(q->kv) +
-                         (q->kv_down ? " (down)" : " (up)") +
+    r.row("seismic", "kh " + check_number(q->kh) + ", kv " + check_number(std::abs(q->kv)) +
+                         (q->kv < 0 ? " (down)" : " (up)") +
                          (q->from_stage > 0 ? ", from stage " + std::to_string(q->from_stage)
                                             : std::string(", every stage")));
   }
