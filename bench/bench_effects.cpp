@@ -59,7 +59,7 @@ struct mc_context_strength : fdem::mohr_coulomb<fdem::keep_cohesion> {
   static constexpr bool needs_context = true;
   template <int NS, class T, int D>
   static void apply(const fdem::material_coeffs<T>& m, T area, T dun, T& fn, T* fs,
-                    std::uint8_t& flags, const fdem::point_context<T, D>&) {
+                    std::uint8_t& flags, const fdem::lump_point_context<T, D>&) {
     fdem::mohr_coulomb<fdem::keep_cohesion>::apply<NS>(m, area, dun, fn, fs, flags);
   }
 };

@@ -164,6 +164,28 @@ if(FDEM_BUILD_TESTS)
     fdem_runner_test(run.bad_bolt_pattern 2
       "bolts\\[2\\].pattern\\[1\\].rows = 7 is invalid: runs off the face: the last row would be 13 m down a face of 11.547"
       run ${test_scenes}/bad_bolt_pattern.toml)
+    set(FDEM_RUNNER_TEST_EXTRA "-DEXPECT_STDOUT=warning +excavation.stages\\[2\\] \\(depth_m = 4\\) removes no block.*warning +excavation.stages\\[3\\] \\(depth_m = 6\\) removes no block")
+    fdem_runner_test(check.stage_removes_nothing 0 "" check
+      ${test_scenes}/polygon_stage_removes_nothing.toml)
+    set(FDEM_RUNNER_TEST_EXTRA "")
+    fdem_runner_test(check.bad_max_depth 2
+      "bad_max_depth.toml:13:15: excavation.max_depth_m = 1 is invalid: is shallower than the first stage's depth_m = 2"
+      check ${test_scenes}/bad_max_depth.toml)
+    set(loose "${CMAKE_CURRENT_BINARY_DIR}/runner_tests/critical_depth.loose_blocks")
+    set(FDEM_RUNNER_TEST_EXTRA "-DEXPECT_STDOUT=Ds 4 m .*failed at 6 m: 6 moving blocks .* on set1 .*depth 4 m: 3 loose blocks of 8.31 m\\^3 per m failed on their own and were taken out"
+        "-DCREATED=${loose}/critical_depth.csv\;${loose}/critical_depth.json")
+    fdem_runner_test(critical_depth.loose_blocks 0 "" critical-depth
+      ${test_scenes}/small_slope_loose.toml --quiet)
+    set(FDEM_RUNNER_TEST_EXTRA "")
+    set(FDEM_RUNNER_TEST_EXTRA "-DEXPECT_STDOUT=combination +plane_strain / mohr_coulomb / local / corner / joint_water / pseudo_static / surcharge / double.*water +level z_w 6 m, gamma_w 9.81 kN/m\\^3.*seismic +kh 0.1, kv 0 \\(up\\), every stage.*loads +20 kN/m at y 20 m; 15 kPa over y 17..23 m")
+    fdem_runner_test(check.effects 0 "" check ${test_scenes}/small_slope_effects.toml)
+    set(FDEM_RUNNER_TEST_EXTRA "-DEXPECT_STDOUT=warning +the water surface touches no block")
+    fdem_runner_test(check.water_below_rock 0 "" check ${test_scenes}/water_below_rock.toml)
+    set(effects "${CMAKE_CURRENT_BINARY_DIR}/runner_tests/run.effects")
+    set(FDEM_RUNNER_TEST_EXTRA "-DEXPECT_STDOUT=depth 0 m: stable"
+        "-DCREATED=${effects}/run.csv\;${effects}/run.json")
+    fdem_runner_test(run.effects 0 "" run ${test_scenes}/small_slope_effects.toml --quiet)
+    set(FDEM_RUNNER_TEST_EXTRA "")
     fdem_runner_test(check.missing_file 2 "File does not exist" check ${test_scenes}/none.toml)
     fdem_runner_test(check.threads_abc 2 "--threads: 'abc' is not a thread count"
       check ${scenes}/sect41.toml --threads abc)

@@ -494,7 +494,7 @@ struct recording_strength : fdem::mohr_coulomb<fdem::keep_cohesion> {
   static constexpr bool needs_context = true;
   template <int NS, class T, int D>
   static void apply(const fdem::material_coeffs<T>& m, T area, T dun, T& fn, T* fs,
-                    std::uint8_t& flags, const fdem::point_context<T, D>& ctx) {
+                    std::uint8_t& flags, const fdem::lump_point_context<T, D>& ctx) {
     if (recorded) recorded->push_back({ctx.position[0], ctx.position[1], ctx.pore_pressure});
     fdem::mohr_coulomb<fdem::keep_cohesion>::apply<NS>(m, area, dun, fn, fs, flags);
   }

@@ -153,6 +153,41 @@ std::vector<bad_case> bad_cases() {
        "fos = 3 is invalid: must be a table ([fos])"},
       {"TOML syntax error", base + "spacing_m 2\n", "TOML syntax error"},
       {"duplicate key", base + "spacing_m = 3\n", "case.toml:10:"},
+      {"max depth shallower than every polygon stage",
+       base + "[excavation]\nkind = \"polygons\"\nmax_depth_m = 0.5\n[[excavation.stages]]\n"
+              "polygon_m = [[-1, 10], [5, 10], [5, 40], [-1, 40]]\ndepth_m = 2\n",
+       "case.toml:12:15: excavation.max_depth_m = 0.5 is invalid: is shallower than the first "
+       "stage's depth_m = 2: no stage would run"},
+      {"water surface not single-valued", base + "[water]\npoints_m = [[0, 5], [20, 8], [10, 9]]\n",
+       "case.toml:11:30: water.points_m[3] = [ 10, 9 ] is invalid: y must increase from point to "
+       "point (the surface must be single-valued: one z_w above each y)"},
+      {"water surface leaving the section", base + "[water]\npoints_m = [[-5, 5], [40, 8]]\n",
+       "case.toml:11:13: water.points_m[1] = [ -5, 5 ] is invalid: leaves the section: y must be "
+       "within the section's [0, 40] m"},
+      {"water without a surface", base + "[water]\ngamma_w_kn_per_m3 = 10\n",
+       "case.toml:10:1: [water]: give exactly one of level_m (a horizontal water level, m) and "
+       "points_m"},
+      {"gamma_w zero", base + "[water]\nlevel_m = 10\ngamma_w_kn_per_m3 = 0\n",
+       "case.toml:12:21: water.gamma_w_kn_per_m3 = 0 is invalid: must be > 0 kN/m^3"},
+      {"kh of 1", base + "[seismic]\nkh = 1\n",
+       "case.toml:11:6: seismic.kh = 1 is invalid: must be in [0, 1)"},
+      {"negative kh", base + "[seismic]\nkh = -0.1\n",
+       "case.toml:11:6: seismic.kh = -0.1 is invalid: must be in [0, 1)"},
+      {"kv nan", base + "[seismic]\nkv = nan\n",
+       "case.toml:11:6: seismic.kv = nan is invalid: must be in [0, 1)"},
+      {"load off the ground surface",
+       base + "[[loads]]\nkind = \"line\"\ny_m = 50\nforce_kn_per_m = 100\n",
+       "case.toml:12:7: loads[1].y_m = 50 is invalid: is off the ground surface: must be within "
+       "the section's y range [0, 40] m"},
+      {"load of zero extent",
+       base + "[[loads]]\nkind = \"pressure\"\ny0_m = 25\ny1_m = 25\npressure_kpa = 50\n",
+       "case.toml:13:8: loads[1].y1_m = 25 is invalid: must exceed y0_m = 25 (a pressure of zero "
+       "extent)"},
+      {"load of zero force", base + "[[loads]]\nkind = \"line\"\ny_m = 25\nforce_kn_per_m = 0\n",
+       "case.toml:13:18: loads[1].force_kn_per_m = 0 is invalid: must be > 0 kN/m"},
+      {"negative least failure volume", base + "[search]\nmin_failure_volume_m3 = -1\n",
+       "case.toml:11:25: search.min_failure_volume_m3 = -1 is invalid: must be >= 0 m^3 (plane "
+       "strain: m^3 per m)"},
   };
 }
 
@@ -434,4 +469,256 @@ TEST_CASE("a preset's keys are checked and a file overrides the preset", "[scene
       io::parse_scene_string("[preset]\nname = \"fig13\"\ntheta_deg = 60\ntheta_dg = 1\n",
                              "p.toml"),
       Catch::Contains("unknown key 'theta_dg' in [preset] (did you mean 'theta_deg'?)"));
+}
+
+// ---- scene options: one type each, registered once
+// -----------------------------------------------
+
+namespace {
+
+/// An option of this test only: reads [probe] (a number), validates it, describes it and chooses
+/// nothing, to show that an option needs no edit anywhere but its type and a list.
+struct probe_option : io::scene_option_defaults {
+  static void read(io::toml_table_reader& top, io::scene_document& doc) {
+    if (auto t = top.table("probe")) {
+      doc.scene.options.set("probe", t->number("level_m", 0.0, io::value_range::any(), "m"));
+      t->finish();
+    }
+  }
+  static void validate(const fdem::scene& s) {
+    if (const double* v = s.options.find<double>("probe"))
+      detail::require(*v >= 0, "scene.probe.level [m]", *v, "must be >= 0");
+  }
+  static void describe(const fdem::scene& s, const io::scene_facts*, io::option_report& r) {
+    if (const double* v = s.options.find<double>("probe"))
+      r.row("probe", "level " + io::check_number(*v) + " m");
+  }
+  static void name_combination(const fdem::scene& s, std::vector<std::string>& parts) {
+    if (s.options.has("probe")) parts.emplace_back("probe");
+  }
+};
+
+using probe_list = io::option_list<io::top_level_option, io::section_option, io::sets_option,
+                                   io::solver_option, probe_option>;
+
+} // namespace
+
+TEST_CASE("a scene option reads, validates, describes, names and dispatches itself",
+          "[scene_file][options]") {
+  toml::table root = io::parse_toml(base + "[probe]\nlevel_m = 2.5\n", "case.toml");
+  io::scene_document doc;
+  doc.root = root;
+  io::toml_table_reader top(doc.root, "");
+  io::for_each_option(probe_list{}, [&](auto option) { decltype(option)::read(top, doc); });
+  top.finish(); // every key taken: [probe] was read by its option
+  REQUIRE(doc.scene.options.find<double>("probe"));
+  CHECK(*doc.scene.options.find<double>("probe") == 2.5);
+  CHECK_NOTHROW(io::validate_options(probe_list{}, doc.scene));
+  const auto r = io::describe_options(probe_list{}, doc.scene, nullptr);
+  REQUIRE(r.rows.size() == 1);
+  CHECK(r.rows[0].second == "level 2.5 m");
+  CHECK(io::combination_of(probe_list{}, doc.scene) ==
+        "plane_strain / mohr_coulomb / local / corner / probe / double");
+  doc.scene.options.set("probe", -1.0);
+  CHECK_THROWS_WITH(io::validate_options(probe_list{}, doc.scene),
+                    Catch::Contains("scene.probe.level [m]"));
+  // The stock list reads the same file but refuses [probe]: an option not registered is unknown.
+  CHECK_THROWS_WITH(io::parse_scene_string(base + "[probe]\nlevel_m = 2.5\n", "case.toml"),
+                    Catch::Contains("unknown key 'probe' at the top level"));
+}
+
+TEST_CASE("the options' dispatch chooses the compiled space, law and damping",
+          "[scene_file][options]") {
+  auto chosen = [](const std::string& text) {
+    const auto doc = io::parse_scene_string(text, "case.toml");
+    return io::dispatch_options(
+        io::scene_options{}, doc.scene, io::compiled_types<>{}, [](auto types) {
+          using C = decltype(types);
+          return (std::is_same_v<typename C::space, plane_strain> ? 1 : 0) +
+                 (std::is_same_v<typename C::law, mohr_coulomb_law> ? 2 : 0) +
+                 (std::is_same_v<typename C::damping, kinetic_damping> ? 4 : 0);
+        });
+  };
+  CHECK(chosen(base) == 3);
+  CHECK(chosen(base + "[solver]\ndamping = \"kinetic\"\n") == 7);
+  CHECK(chosen(base + "[solver]\nlaw = \"elastic\"\n") == 1);
+  CHECK(chosen("dimension = \"3d\"\n" + base) == 2);
+  CHECK_THROWS_WITH(chosen(base + "[solver]\ndamping = \"none\"\n"),
+                    Catch::Contains("damping = none is not compiled into this runner"));
+}
+
+TEST_CASE("a polygon stage that removes no block is named by the check; max_depth_m is honoured",
+          "[scene_file][options]") {
+  // Stage 2 repeats stage 1's polygon, stage 3 lies outside the section: neither removes a block.
+  const std::string stages = R"([excavation]
+kind = "polygons"
+[[excavation.stages]]
+polygon_m = [[-1, 10], [10, 10], [10, 40], [-1, 40]]
+depth_m = 2
+[[excavation.stages]]
+polygon_m = [[-1, 10], [10, 10], [10, 40], [-1, 40]]
+depth_m = 4
+[[excavation.stages]]
+polygon_m = [[50, 0], [60, 0], [60, 10], [50, 10]]
+depth_m = 6
+[[excavation.stages]]
+polygon_m = [[5, 5], [41, 5], [41, 40], [5, 40]]
+depth_m = 8
+)";
+  const auto doc = io::parse_scene_string(base + stages, "case.toml");
+  auto p = prepare_scene<plane_strain>(doc.scene);
+  io::scene_facts facts;
+  facts.centroids = p.sm.section_centroid;
+  const auto r = io::describe_options(io::scene_options{}, doc.scene, &facts);
+  REQUIRE(r.rows.size() == 2);
+  CHECK(r.rows[0].first == "stages");
+  CHECK(r.rows[0].second == "5 (depth 0 and 4 excavation stages)");
+  REQUIRE(r.warnings.size() == 2);
+  CHECK_THAT(r.warnings[0],
+             Catch::StartsWith("excavation.stages[2] (depth_m = 4) removes no block"));
+  CHECK_THAT(r.warnings[1],
+             Catch::StartsWith("excavation.stages[3] (depth_m = 6) removes no block"));
+  // Without a model the check cannot tell, and says nothing.
+  CHECK(io::describe_options(io::scene_options{}, doc.scene, nullptr).warnings.empty());
+
+  // max_depth_m keeps the stages not deeper than it (it was read and ignored before).
+  const auto capped =
+      io::parse_scene_string(base + stages.substr(0, stages.find("[[")) + "max_depth_m = 5\n" +
+                                 stages.substr(stages.find("[[")),
+                             "case.toml");
+  const auto plan = excavation_plan_of(capped.scene);
+  REQUIRE(plan.size() == 2);
+  CHECK(plan[1].depth == 4.0);
+  CHECK(excavation_max_depth(capped.scene) == 4.0);
+  CHECK(excavation_plan_of(doc.scene).size() == 4);
+}
+
+// ---- what failed
+// ---------------------------------------------------------------------------------
+
+TEST_CASE("a failed stage names its mechanism; loose blocks below the least volume are taken out",
+          "[scene_file][mechanism]") {
+  // tests/scenes/small_slope.toml: stable at 2 m, at 4 m three blocks at the face slide on set 1.
+  const auto doc =
+      io::parse_scene_file(std::string(FDEM_SOURCE_DIR) + "/tests/scenes/small_slope.toml");
+  auto run = [](const fdem::scene& s) {
+    auto p = prepare_scene<plane_strain>(s);
+    auto st = scene_stepper(s);
+    std::vector<double> measures;
+    const auto history = run_stages(p, st, no_stage_observer{}, true);
+    for (int b = 0; b < p.sm.model.num_blocks(); ++b)
+      measures.push_back(p.sm.model.measure(b));
+    return std::make_pair(history, measures);
+  };
+  const auto [history, measures] = run(doc.scene);
+  REQUIRE(history.size() == 3);
+  for (std::size_t k = 0; k < 2; ++k) {
+    CHECK(history[k].relax.verdict == verdict::stable);
+    CHECK(history[k].mechanism.empty()); // a stable stage has none
+  }
+  const auto& failed = history[2];
+  REQUIRE(failed.relax.verdict == verdict::failed);
+  const auto& m = failed.mechanism;
+  REQUIRE(m.blocks.size() == failed.relax.moving_blocks.size());
+  REQUIRE_FALSE(m.blocks.empty());
+  double sum = 0;
+  for (const auto& b : m.blocks) {
+    CHECK(b.measure == measures[static_cast<std::size_t>(b.block)]);
+    CHECK(std::isnan(b.centroid.x())); // plane strain: no x
+    CHECK(b.centroid.y() >= m.lo.y());
+    CHECK(b.centroid.y() <= m.hi.y());
+    sum += b.measure;
+  }
+  CHECK(m.measure == Approx(sum).epsilon(1e-12)); // the same sum, in another order at most
+  CHECK(m.centroid.y() >= m.lo.y());
+  CHECK(m.centroid.y() <= m.hi.y());
+  int slips = 0;
+  for (const auto& e : m.slips)
+    slips += e.points;
+  CHECK(slips == m.slipping_points);
+  CHECK(m.slipping_points == static_cast<int>(failed.relax.slipping_points.size()));
+  REQUIRE(m.slips.size() == 1);
+  CHECK(m.slips[0].material == 0); // on set 1, the 65 deg joints
+
+  // With a least volume above the three blocks' they are taken out and the stage stands; the
+  // search goes on to 6 m, where a larger mass fails.
+  fdem::scene loose = doc.scene;
+  loose.search.min_failure_volume = 1.2 * m.measure;
+  const auto [h2, unused] = run(loose);
+  (void)unused;
+  REQUIRE(h2.size() >= 3);
+  CHECK(h2[0].relax.steps == history[0].relax.steps); // the stages before are untouched
+  CHECK(h2[1].relax.steps == history[1].relax.steps);
+  CHECK(h2[2].relax.verdict == verdict::stable);
+  REQUIRE(h2[2].ignored.blocks.size() == m.blocks.size());
+  CHECK(h2[2].ignored.measure == Approx(m.measure).epsilon(1e-12));
+  CHECK(h2[2].ignored.measure < loose.search.min_failure_volume);
+  REQUIRE(h2.size() == 4);
+  CHECK(h2[3].relax.verdict == verdict::failed);
+  CHECK(h2[3].mechanism.measure >= loose.search.min_failure_volume);
+  CHECK(h2[3].ignored.blocks.empty());
+}
+
+// ---- effects: [water], [seismic], [[loads]]
+// -------------------------------------------------------
+
+TEST_CASE("the effect tables parse into fdem's effects and act in every stage",
+          "[scene_file][effects]") {
+  const auto doc =
+      io::parse_scene_file(std::string(FDEM_SOURCE_DIR) + "/tests/scenes/small_slope_effects.toml");
+  const auto& s = doc.scene;
+  REQUIRE(scene_water(s));
+  CHECK(scene_water(s)->tables.front().is_level());
+  CHECK(scene_water(s)->tables.front().at(0, 3) == 6.0);
+  CHECK(scene_water(s)->unit_weight == 9.81e3);
+  REQUIRE(scene_seismic(s));
+  CHECK(scene_seismic(s)->kh == 0.1);
+  CHECK(scene_seismic(s)->kv == 0.0);
+  REQUIRE(scene_loads(s));
+  REQUIRE(scene_loads(s)->size() == 2);
+  CHECK((*scene_loads(s))[0].lines.at(0).force == 20e3);
+  CHECK((*scene_loads(s))[1].pressures.at(0).pressure == 15e3);
+  CHECK(io::combination_of(io::scene_options{}, s) ==
+        "plane_strain / mohr_coulomb / local / corner / joint_water / pseudo_static / surcharge "
+        "/ double");
+
+  // Stage 0 under all three: pore pressures at the lump points below z_w = 6 m, loads on blocks;
+  // every load finds blocks (the check's report says so) and all of it is placed.
+  auto p = prepare_scene<plane_strain>(s);
+  const auto report = scene_effect_report(p.sm.model, s);
+  REQUIRE(report.notes.size() == 4); // the water, the earthquake, the two loads
+  for (const auto& n : report.notes) {
+    INFO(n.effect << ": " << n.what);
+    CHECK(n.touched());
+    CHECK(n.complete());
+  }
+  auto st = scene_stepper(s);
+  run_stages(p, st, no_stage_observer{}, true, 0);
+  CHECK(p.sm.model.has_pore_pressures());
+  CHECK(p.sm.model.has_external_loads());
+
+  // A dry scene is never given loads: it runs the code it ran before the effects.
+  fdem::scene dry = s;
+  dry.options = {};
+  auto q = prepare_scene<plane_strain>(dry);
+  auto st2 = scene_stepper(dry);
+  run_stages(q, st2, no_stage_observer{}, true, 0);
+  CHECK_FALSE(q.sm.model.has_pore_pressures());
+  CHECK_FALSE(q.sm.model.has_external_loads());
+}
+
+TEST_CASE("an earthquake does not deepen the critical depth", "[scene_file][effects]") {
+  // The small slope dry and under kh 0.2 (out of the face): the pseudo-static force only adds
+  // to what drives the face blocks out, so Ds cannot grow (at the search's 2 m resolution).
+  const auto doc =
+      io::parse_scene_file(std::string(FDEM_SOURCE_DIR) + "/tests/scenes/small_slope.toml");
+  fdem::scene quake = doc.scene;
+  pseudo_static q;
+  q.kh = 0.2;
+  quake.options.set(scene_effect_names::seismic, q);
+  const auto dry = critical_depth<plane_strain>(doc.scene);
+  const auto wet = critical_depth<plane_strain>(quake);
+  REQUIRE(dry.result.found);
+  REQUIRE(wet.result.found);
+  CHECK(wet.result.depth <= dry.result.depth);
 }

@@ -1,11 +1,12 @@
 // `fdem check SCENE`: parses and validates the scene, builds its model (a block count over the
 // memory is refused by the library before it allocates, with its estimate) and prints what a
-// run would use: space, combination, blocks, contacts, lump points, memory, time step, stages.
+// run would use: space, combination, blocks, contacts, lump points, memory, time step, and every
+// option's rows (stages, search, effects) with its warnings (a stage that removes no block).
 // With --relax-start it also relaxes stage 0 (the unexcavated scene, by the scene's
 // initial_state) and prints each set's broken and slipping lump points. Writes nothing.
 #include "cmd_check.hpp"
 
-#include "fdem/excavation/scene_plan.hpp"
+#include "fdem/scene/excavation_plan.hpp"
 #include "fdem/rockmass/generate.hpp"
 
 #include <iomanip>
@@ -22,7 +23,6 @@ int report(const fdem::io::scene_document& doc, const runner_context& ctx, bool 
   const double stable = m.stable_time_step(1.0);
   const double dt = fdem::choose_time_step(m, p.relax);
   const double bytes = m.num_blocks() * fdem::detail::bytes_per_block<Space>();
-  const auto plan = fdem::excavation_plan_of(s);
   std::ostringstream os;
   os << std::left;
   auto row = [&](const char* what) -> std::ostream& { return os << std::setw(14) << what; };
@@ -43,10 +43,13 @@ int report(const fdem::io::scene_document& doc, const runner_context& ctx, bool 
                 << static_cast<long>(fdem::detail::bytes_per_block<Space>()) << " bytes a block)\n";
   row("time step") << dt << " s (stable limit " << stable << " s"
                    << (s.solver.density_scaling ? ", density-scaled slivers" : "") << ")\n";
-  row("stages") << plan.size() + 1 << " (depth 0 and " << plan.size() << " excavation stages)\n";
-  row("search") << "step " << s.search.step << " m, resolution " << s.search.resolution << " m, "
-                << (s.search.march ? "march back " + std::to_string(s.search.march_back) : "bisect")
-                << "\n";
+  // Every option's rows and warnings (fdem/io/scene_options.hpp), with what the model says.
+  const auto facts = scene_facts_of(p);
+  const auto options = fdem::io::describe_options(fdem::io::scene_options{}, s, &facts);
+  for (const auto& [label, text] : options.rows)
+    row(label.c_str()) << text << "\n";
+  for (const auto& w : options.warnings)
+    row("warning") << w << "\n";
   if (m.num_reinforcement() > 0) {
     // Every element installed at its stage on a copy (prepare() already refused a bad one).
     const auto links = fdem::dry_run_scene_bolts(p.sm);
@@ -97,11 +100,10 @@ void add_check_command(CLI::App& app, runner_context& ctx, int& exit_status) {
   cmd->add_flag("--relax-start", relax_start,
                 "also relax stage 0 (the unexcavated scene) and print each set's broken and "
                 "slipping lump points");
-  on_scene(*cmd, ctx, exit_status, "check",
-           [&ctx](const auto& doc, auto space, auto law, auto damping) {
-             return report<typename decltype(space)::type, typename decltype(law)::type,
-                           typename decltype(damping)::type>(doc, ctx, relax_start);
-           });
+  on_scene(*cmd, ctx, exit_status, "check", [&ctx](const auto& doc, auto types) {
+    using C = decltype(types);
+    return report<typename C::space, typename C::law, typename C::damping>(doc, ctx, relax_start);
+  });
 }
 
 } // namespace runner

@@ -1,7 +1,9 @@
 // Umbrella header: includes every public fdem header but the opt-in ones, which need a library
 // fdem itself does not require; include those by name and link what they need:
 //   toml++ (tomlplusplus::tomlplusplus): fdem/io/toml_reader.hpp, fdem/io/scene_file.hpp,
-//     fdem/io/tilt_file.hpp, fdem/io/uncertainty_file.hpp;
+//     fdem/io/tilt_file.hpp, fdem/io/uncertainty_file.hpp, fdem/io/scene_option.hpp,
+//     fdem/io/scene_options.hpp, fdem/io/options/core.hpp, fdem/io/options/effects.hpp,
+//     fdem/io/options/bolts.hpp;
 //   MPI (fdem::mpi, -DFDEM_USE_MPI=ON): fdem/sweep/mpi_runner.hpp.
 // A new header goes into the list below (clang-format keeps it sorted) or, with what it needs,
 // into the opt-in list above; the test headers.umbrella checks that each is in one of the two.
@@ -25,8 +27,7 @@
 #include "fdem/effects/pseudo_static.hpp"
 #include "fdem/effects/surcharge.hpp"
 #include "fdem/effects/water_table.hpp"
-#include "fdem/excavation/procedure.hpp"
-#include "fdem/excavation/scene_plan.hpp"
+#include "fdem/excavation/mechanism.hpp"
 #include "fdem/excavation/scene_reinforcement.hpp"
 #include "fdem/excavation/scene_search.hpp"
 #include "fdem/excavation/staged.hpp"
@@ -68,9 +69,13 @@
 #include "fdem/rockmass/material.hpp"
 #include "fdem/rockmass/persistence.hpp"
 #include "fdem/scene/build.hpp"
+#include "fdem/scene/excavation_plan.hpp"
+#include "fdem/scene/excavation_procedure.hpp"
+#include "fdem/scene/option_values.hpp"
 #include "fdem/scene/presets.hpp"
 #include "fdem/scene/resolve.hpp"
 #include "fdem/scene/scene.hpp"
+#include "fdem/scene/scene_effects.hpp"
 #include "fdem/scene/slope.hpp"
 #include "fdem/scene/slope_geometry.hpp"
 #include "fdem/scene/tilt_table.hpp"

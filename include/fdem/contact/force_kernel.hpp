@@ -148,7 +148,7 @@ FDEM_INLINE void evaluate_points(const Law& law, const material_coeffs<T>& mat,
 template <class Space, class Hot, class T>
 FDEM_INLINE void point_contexts(const Hot& h, std::ptrdiff_t c, const T* n, const T* t1,
                                 const T* oa, const T* ob,
-                                point_context<T, Space::dim> (&ctx)[Space::points]) {
+                                lump_point_context<T, Space::dim> (&ctx)[Space::points]) {
   constexpr int D = Space::dim, P = Space::points;
   const T* p = h.p0 + D * c;
   for (int k = 0; k < P; ++k) {
@@ -341,14 +341,14 @@ FDEM_INLINE void contact_force_of(const Hot& h, const Law& law, T dt, int c, con
   T t2[3], dun[P], dvn[P], dvs[P][NS], fn[P], fso[P][NS];
   relative_motion<Space>(ki, kj, n, t1, h.p0 + D * cc, oa, ob, t2, dun, dvn, dvs);
   if constexpr (needs_point_context<Law>::value) {
-    point_context<T, D> ctx[P];
+    lump_point_context<T, D> ctx[P];
     point_contexts<Space>(h, cc, n, t1, oa, ob, ctx);
     evaluate_points<P, NS>(law, h.materials[h.cmat[cc]], h.area + cc * P, dun, dvn, dvs, dt,
                            h.fs + cc * P * NS, h.flags + cc * P, fn, fso, ctx);
   } else {
     evaluate_points<P, NS>(law, h.materials[h.cmat[cc]], h.area + cc * P, dun, dvn, dvs, dt,
                            h.fs + cc * P * NS, h.flags + cc * P, fn, fso,
-                           static_cast<const point_context<T, D>*>(nullptr));
+                           static_cast<const lump_point_context<T, D>*>(nullptr));
   }
   combine_points<Space>(n, t1, t2, oa, ob, fn, fso, f, mo);
 }

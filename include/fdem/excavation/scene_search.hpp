@@ -6,7 +6,7 @@
 
 #include "fdem/damping/adaptive_damping.hpp"
 #include "fdem/damping/damping_policy.hpp"
-#include "fdem/excavation/scene_plan.hpp"
+#include "fdem/scene/excavation_plan.hpp"
 #include "fdem/excavation/scene_reinforcement.hpp"
 #include "fdem/excavation/staged.hpp"
 #include "fdem/integrate/density_scaling.hpp"

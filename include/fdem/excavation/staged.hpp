@@ -3,12 +3,14 @@
 // failed one, refined by restarting from the last stable state with smaller steps.
 #pragma once
 
-#include "fdem/excavation/procedure.hpp"
-#include "fdem/excavation/scene_plan.hpp"
+#include "fdem/excavation/mechanism.hpp"
+#include "fdem/scene/excavation_procedure.hpp"
+#include "fdem/scene/excavation_plan.hpp"
 #include "fdem/integrate/initial_state.hpp"
 #include "fdem/integrate/relax.hpp"
 #include "fdem/io/checkpoint_file.hpp"
 #include "fdem/scene/build.hpp"
+#include "fdem/scene/scene_effects.hpp"
 #include "fdem/scene/slope.hpp"
 
 #include <chrono>
@@ -30,6 +32,10 @@ struct stage_record {
   /// Broken and slipping lump points of each material at the stage's end (depth 0: the start
   /// state the excavation begins from).
   std::vector<set_point_state> point_states;
+  failure_mechanism mechanism; ///< what moved and slipped, when the stage did not stand
+  /// Loose blocks that failed on their own, below the scene's min_failure_volume, taken out of
+  /// the model during the stage (their fall is not the slope's failure); empty when none.
+  failure_mechanism ignored;
 };
 
 /// The stage observer a search or a run has when none is given: does nothing, compiles to nothing.
@@ -103,11 +109,24 @@ void install_reinforcement_of(Model& m, int install_stage, const relax_options& 
       m.install_reinforcement(install_stage) > 0 && opt.time_step > 0)
     m.scale_density_for(opt.time_step, opt.time_step_factor);
 }
+/// Rounds of loose blocks a stage takes out before its failure counts whatever its size.
+constexpr int max_loose_rounds = 16;
+/// The least moving measure that counts as a failure (scene.search.min_failure_volume; the
+/// paper's slopes: 0, every failure counts).
+inline double min_failure_volume(const scene& s) { return s.search.min_failure_volume; }
+inline double min_failure_volume(const slope_scene&) { return 0.0; }
+/// The scene's effects at the stage at `depth` (fdem/scene/scene_effects.hpp); the paper's
+/// slopes have none.
+template <class SM> void apply_stage_effects(SM& sm, double depth) {
+  if constexpr (std::is_same_v<std::decay_t<decltype(sm.scene)>, scene>)
+    apply_scene_effects(sm.model, sm.scene, depth);
+}
 } // namespace detail
 
 /// One stage: excavate `region` (a cut or a stage_region), install the reinforcement of stage
-/// `install_stage` (>= 0; -1: none), start the stage, relax. Newly installed links with a fixed
-/// time step (density scaling) rescale the blocks whose own limit they bring below it.
+/// `install_stage` (>= 0; -1: none), apply the scene's effects, start the stage, relax. A failure
+/// of loose blocks below the scene's min_failure_volume takes them out and relaxes on
+/// (stage_record::ignored).
 template <class SM, class Stepper, class Region>
 stage_record run_stage(SM& sm, Stepper& st, double depth, const Region& region,
                        const relax_options& opt, int monitor = -1, int install_stage = -1) {
@@ -117,8 +136,38 @@ stage_record run_stage(SM& sm, Stepper& st, double depth, const Region& region,
   r.depth = depth;
   r.removed = excavate(sm, region);
   detail::install_reinforcement_of(sm.model, install_stage, opt);
+  detail::apply_stage_effects(sm, depth);
   sm.model.begin_stage();
-  r.relax = relax(st, sm.model, slope_relax_defaults(sm.scene, opt));
+  const relax_options o = slope_relax_defaults(sm.scene, opt);
+  r.relax = relax(st, sm.model, o);
+  const double least = detail::min_failure_volume(sm.scene);
+  // A failure of loose blocks below the least volume: they are taken out and the stage relaxes
+  // on (displacements still from the stage's start), until it stands or a larger mass moves.
+  for (int round = 0; round < detail::max_loose_rounds && least > 0; ++round) {
+    if (r.relax.verdict != verdict::failed || r.relax.moving_blocks.empty()) break;
+    auto loose = mechanism_of(sm.model, r.relax);
+    if (!(loose.measure < least)) break;
+    sm.model.remove(r.relax.moving_blocks);
+    detail::apply_stage_effects(sm, depth); // the water and the loads on what is left
+    r.ignored.blocks.insert(r.ignored.blocks.end(), loose.blocks.begin(), loose.blocks.end());
+    r.ignored.measure += loose.measure;
+    const long steps_before = r.relax.steps;
+    const double wall_before = r.relax.wall_seconds;
+    r.relax = relax(st, sm.model, o);
+    r.relax.steps += steps_before;
+    r.relax.wall_seconds += wall_before;
+  }
+  if (!r.ignored.blocks.empty()) {
+    Eigen::Vector3d w = Eigen::Vector3d::Zero();
+    r.ignored.lo = r.ignored.hi = r.ignored.blocks.front().centroid;
+    for (const auto& b : r.ignored.blocks) {
+      w += b.measure * b.centroid;
+      r.ignored.lo = r.ignored.lo.cwiseMin(b.centroid);
+      r.ignored.hi = r.ignored.hi.cwiseMax(b.centroid);
+    }
+    r.ignored.centroid = w / r.ignored.measure;
+  }
+  if (r.relax.verdict != verdict::stable) r.mechanism = mechanism_of(sm.model, r.relax);
   if (monitor >= 0) r.monitor_displacement = sm.model.displacement(monitor).norm();
   r.point_states = point_states_by_set(sm.model);
   return r;
@@ -134,8 +183,10 @@ stage_record run_start(SM& sm, Stepper& st, const relax_options& opt,
                   "must be -1 (none) or a block index of the model");
   stage_record r;
   detail::install_reinforcement_of(sm.model, install_stage, opt);
+  detail::apply_stage_effects(sm, 0.0);
   sm.model.begin_stage();
   r.relax = relax_initial_state(st, sm.model, slope_relax_defaults(sm.scene, opt), start);
+  if (r.relax.verdict != verdict::stable) r.mechanism = mechanism_of(sm.model, r.relax);
   if (monitor >= 0) r.monitor_displacement = sm.model.displacement(monitor).norm();
   r.point_states = point_states_by_set(sm.model);
   return r;

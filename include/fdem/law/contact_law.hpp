@@ -126,7 +126,7 @@ struct contact_dashpot {
 };
 
 /// A contact law: the slots, called in order normal, shear, strength, damping. A slot with
-/// `needs_context` gets the lump point's point_context as its last argument (then so must the
+/// `needs_context` gets the lump point's lump_point_context as its last argument (then so must the
 /// law's caller); the law runs in the kernel's SIMD lanes only when every slot says `lanes` and
 /// none needs the context.
 template <class Strength = mohr_coulomb<keep_cohesion>, class Damping = no_contact_damping,
@@ -152,12 +152,12 @@ struct contact_law {
 
   /// Evaluates one lump point: updates its stored shear force and flags, returns the forces on
   /// block j in the patch frame (normal, then shear components) including contact damping.
-  /// `ctx` is the point's point_context, given when (and only needed when) needs_context.
+  /// `ctx` is the point's lump_point_context, given when (and only needed when) needs_context.
   template <int NS, class T, class... Ctx>
   void operator()(const material_coeffs<T>& m, T area, T dun, T dvn, const T* dvs, T dt, T* fs,
                   std::uint8_t& flags, T& fn_out, T* fs_out, const Ctx&... ctx) const {
-    static_assert(sizeof...(Ctx) <= 1, "at most one point_context");
-    static_assert(!needs_context || sizeof...(Ctx) == 1, "this law's slots need a point_context");
+    static_assert(sizeof...(Ctx) <= 1, "at most one lump_point_context");
+    static_assert(!needs_context || sizeof...(Ctx) == 1, "this law's slots need a lump_point_context");
     T fn;
     if constexpr (needs_point_context<Normal>::value)
       fn = Normal::force(m, area, dun, ctx...);

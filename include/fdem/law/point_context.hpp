@@ -8,13 +8,13 @@
 namespace fdem {
 
 /// The context of one lump point, handed to a law (and to its slots) that asks for it.
-template <class T, int D> struct point_context {
+template <class T, int D> struct lump_point_context {
   T position[D];   ///< world position (initial geometry: (y, z) in plane strain, (x, y, z) in 3D)
   T pore_pressure; ///< [Pa] set by an effect (joint_water); 0 where none is set
 };
 
 /// A slot or law says `static constexpr bool needs_context = true` to be called with a
-/// point_context as its last argument; everything else is called without one.
+/// lump_point_context as its last argument; everything else is called without one.
 template <class S, class = void> struct needs_point_context : std::false_type {};
 template <class S>
 struct needs_point_context<S, std::void_t<decltype(S::needs_context)>>
