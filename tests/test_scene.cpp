@@ -721,9 +721,12 @@ TEST_CASE("A scene's adaptive damping: the policy with the scene's ratio, the sa
   // Critically damped relaxation of the lowest mode against Cundall's 0.8: the same stages and
   // Ds, and every stable stage in fewer steps (here 340-480 against 760-1160). A slide under
   // viscous damping runs at a terminal speed, so the energy criterion (kinetic energy rising)
-  // cannot end a failed stage; relax()'s sustained-slide criterion does (measured 7,000 steps
-  // against local damping's 5,000). Before it, the failure distance ended those stages after
-  // 73,540 steps: 10 windows of 1,000 steps is the bound that tells the two apart.
+  // cannot always end a failed stage; relax()'s sustained-slide criterion then does (measured
+  // 7,000 steps against local damping's 5,000). From the elastic-first start state (the default)
+  // the failed stages' slides accelerate instead, and the energy criterion ends them. Either way
+  // an energy-window criterion ends them: before the sustained-slide criterion, the failure
+  // distance ended those stages after 73,540 steps, and 10 windows of 1,000 steps is the bound
+  // that tells the two apart.
   REQUIRE(local.found);
   REQUIRE(adaptive.found);
   CHECK(adaptive.depth == local.depth);
@@ -738,7 +741,8 @@ TEST_CASE("A scene's adaptive damping: the policy with the scene's ratio, the sa
     if (l.relax.verdict == verdict::stable && l.relax.steps > 40) // 40: two checks, nothing to do
       CHECK(a.relax.steps < l.relax.steps);
     if (l.relax.verdict == verdict::failed) {
-      CHECK_THAT(a.relax.reason, Catch::Contains("sustained slide"));
+      CHECK_THAT(a.relax.reason, Catch::Contains("sustained slide") ||
+                                     Catch::Contains("kinetic energy kept rising"));
       CHECK(a.relax.steps <= 10 * s.solver.relax.energy_window_steps);
     }
   }
