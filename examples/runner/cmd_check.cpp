@@ -6,8 +6,8 @@
 // initial_state) and prints each set's broken and slipping lump points. Writes nothing.
 #include "cmd_check.hpp"
 
-#include "fdem/scene/excavation_plan.hpp"
 #include "fdem/rockmass/generate.hpp"
+#include "fdem/scene/excavation_plan.hpp"
 
 #include <iomanip>
 

@@ -45,9 +45,11 @@ int design(const fdem::io::scene_document& doc, const design_request& rq, runner
                 << history.back().relax.reason << "): no state to design the last stage from\n";
       return exit_no_answer;
     }
-    fdem::excavate(p.sm, plan[static_cast<std::size_t>(last - 1)].region);
+    const auto& stage = plan[static_cast<std::size_t>(last - 1)];
+    fdem::excavate(p.sm, stage.region);
     if (p.sm.model.install_reinforcement(last) > 0 && p.relax.time_step > 0)
       p.sm.model.scale_density_for(p.relax.time_step, p.relax.time_step_factor);
+    fdem::apply_scene_effects(p.sm.model, s, stage.depth); // the last stage's water and loads
   }
   line.finish();
   p.sm.model.begin_stage();
@@ -82,7 +84,7 @@ int design(const fdem::io::scene_document& doc, const design_request& rq, runner
   }
   result.sub("elements", elements);
   j.sub("result", result);
-  j.sub("stages", stage_verdicts(history));
+  j.sub("stages", stage_verdicts(history, s));
   j.num("wall_seconds", wall);
   const std::string csv = write_result(ctx, "design.csv", trials.text());
   const std::string js = write_result(ctx, "design.json", j.text() + "\n");
@@ -107,11 +109,10 @@ void add_design_command(CLI::App& app, runner_context& ctx, int& exit_status) {
   cmd->add_option("--target", rq.target, "F to reach (default 1.5)")->check(CLI::PositiveNumber);
   cmd->add_option("--tolerance", rq.tolerance, "F within this above the target (default 0.02)")
       ->check(CLI::PositiveNumber);
-  on_scene(*cmd, ctx, exit_status, "design",
-           [&ctx](const auto& doc, auto space, auto law, auto damping) {
-             return design<typename decltype(space)::type, typename decltype(law)::type,
-                           typename decltype(damping)::type>(doc, rq, ctx);
-           });
+  on_scene(*cmd, ctx, exit_status, "design", [&ctx](const auto& doc, auto types) {
+    using C = decltype(types);
+    return design<typename C::space, typename C::law, typename C::damping>(doc, rq, ctx);
+  });
 }
 
 } // namespace runner

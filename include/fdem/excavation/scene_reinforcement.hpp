@@ -5,10 +5,10 @@
 // anything runs or is written, and `fdem check` can list the joints each element crosses.
 #pragma once
 
-#include "fdem/scene/excavation_plan.hpp"
 #include "fdem/excavation/staged.hpp"
 #include "fdem/reinforcement/pattern.hpp"
 #include "fdem/scene/build.hpp"
+#include "fdem/scene/excavation_plan.hpp"
 
 #include <string>
 #include <vector>

@@ -6,13 +6,13 @@
 
 #include "fdem/damping/adaptive_damping.hpp"
 #include "fdem/damping/damping_policy.hpp"
-#include "fdem/scene/excavation_plan.hpp"
 #include "fdem/excavation/scene_reinforcement.hpp"
 #include "fdem/excavation/staged.hpp"
 #include "fdem/integrate/density_scaling.hpp"
 #include "fdem/integrate/dynamic_relaxation.hpp"
 #include "fdem/law/contact_law.hpp"
 #include "fdem/scene/build.hpp"
+#include "fdem/scene/excavation_plan.hpp"
 
 #include <chrono>
 #include <type_traits>

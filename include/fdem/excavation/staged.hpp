@@ -4,12 +4,12 @@
 #pragma once
 
 #include "fdem/excavation/mechanism.hpp"
-#include "fdem/scene/excavation_procedure.hpp"
-#include "fdem/scene/excavation_plan.hpp"
 #include "fdem/integrate/initial_state.hpp"
 #include "fdem/integrate/relax.hpp"
 #include "fdem/io/checkpoint_file.hpp"
 #include "fdem/scene/build.hpp"
+#include "fdem/scene/excavation_plan.hpp"
+#include "fdem/scene/excavation_procedure.hpp"
 #include "fdem/scene/scene_effects.hpp"
 #include "fdem/scene/slope.hpp"
 

@@ -11,9 +11,9 @@
 namespace fdem::io {
 
 /// Every option of a scene file.
-using scene_options =
-    option_list<preset_option, top_level_option, reference_option, section_option,
-                intact_rock_option, sets_option, boundaries_option, excavation_option,
-                solver_option, search_option, water_option, seismic_option, loads_option, bolts_option>;
+using scene_options = option_list<preset_option, top_level_option, reference_option, section_option,
+                                  intact_rock_option, sets_option, boundaries_option,
+                                  excavation_option, solver_option, search_option, water_option,
+                                  seismic_option, loads_option, bolts_option>;
 
 } // namespace fdem::io

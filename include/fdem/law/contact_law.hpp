@@ -157,7 +157,8 @@ struct contact_law {
   void operator()(const material_coeffs<T>& m, T area, T dun, T dvn, const T* dvs, T dt, T* fs,
                   std::uint8_t& flags, T& fn_out, T* fs_out, const Ctx&... ctx) const {
     static_assert(sizeof...(Ctx) <= 1, "at most one lump_point_context");
-    static_assert(!needs_context || sizeof...(Ctx) == 1, "this law's slots need a lump_point_context");
+    static_assert(!needs_context || sizeof...(Ctx) == 1,
+                  "this law's slots need a lump_point_context");
     T fn;
     if constexpr (needs_point_context<Normal>::value)
       fn = Normal::force(m, area, dun, ctx...);

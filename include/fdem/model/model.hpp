@@ -217,8 +217,8 @@ public:
   }
 
   /// Pore pressure at every lump point [Pa], num_contacts() * P values (contact-major), as the
-  /// joint_water effect sets it; a law that needs_context reads it in its lump_point_context. Part of
-  /// the saved state; all zeros clears it.
+  /// joint_water effect sets it; a law that needs_context reads it in its lump_point_context. Part
+  /// of the saved state; all zeros clears it.
   void set_pore_pressures(const std::vector<double>& per_point) {
     detail::require(per_point.size() == ci_.size() * P, "pore pressures size", per_point.size(),
                     "must be num_contacts * points per contact");

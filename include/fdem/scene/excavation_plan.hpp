@@ -13,8 +13,8 @@
 #pragma once
 
 #include "fdem/detail/require.hpp"
-#include "fdem/scene/excavation_procedure.hpp"
 #include "fdem/geometry/polygon.hpp"
+#include "fdem/scene/excavation_procedure.hpp"
 #include "fdem/scene/resolve.hpp"
 #include "fdem/scene/scene.hpp"
 
